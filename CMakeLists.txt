@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(patchlight VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: renders are the product.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PATCHLIGHT_BUILD_TESTS "Build the unit tests" ON)
+option(PATCHLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark suite in bench/" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+# --- third-party libraries (Debian packages) ---------------------------------------------------
+find_package(OpenSubdiv 3.5 REQUIRED)  # cmake/FindOpenSubdiv.cmake: Debian's config is broken
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+# Debian's OpenImageIOConfig.cmake names a missing /usr/include/opencv4; pkg-config works.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+
+# --- warnings: one INTERFACE target every patchlight target links ---------------------------
+add_library(patchlight_warnings INTERFACE)
+target_compile_options(patchlight_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# Includes are rooted at the repository root: #include "surfaces/bezier_patch.h".
+add_library(patchlight_root INTERFACE)
+target_include_directories(patchlight_root INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+
+add_subdirectory(surfaces)
+add_subdirectory(shading)
+add_subdirectory(render)
+add_subdirectory(samples)
+
+if(PATCHLIGHT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PATCHLIGHT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

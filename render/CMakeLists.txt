@@ -1,0 +1,15 @@
+# render: camera, dicing rates, tile rasterizer, visibility samples, shading pass, film, images.
+# The only library that talks to OpenImageIO.
+add_library(render)
+add_library(patchlight::render ALIAS render)
+target_sources(render PRIVATE
+  camera.cpp
+  dicer.cpp
+  rasterizer.cpp
+  film.cpp
+  renderer.cpp
+  image_io.cpp
+)
+target_link_libraries(render
+  PUBLIC patchlight_root surfaces shading glm::glm
+  PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb)

@@ -1,0 +1,72 @@
+// patchlight — render: what a render needs to know, as plain aggregates.
+//
+// Principles: the camera is right-handed and looks down −z in camera space; raster y runs down
+// and pixel centres are at +0.5; colours are linear float RGB until an image file is written
+// (8-bit outputs are sRGB-encoded, EXR stays linear); alpha is coverage. Transforms are named
+// destination-from-source (worldFromObject, cameraFromWorld, rasterFromCamera).
+#pragma once
+
+#include "shading/phong.h"
+#include "surfaces/surface.h"
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace patchlight {
+
+enum class Projection { Perspective, Orthographic };
+
+/// A look-at camera.
+struct CameraDesc {
+  glm::dvec3 eye{0.0, -10.0, 5.0};
+  glm::dvec3 target{0.0};
+  glm::dvec3 up{0.0, 0.0, 1.0};
+  double fovDegrees = 40.0;  ///< vertical field of view (perspective)
+  Projection projection = Projection::Perspective;
+  double orthoHeight = 2.0;  ///< height of the view in world units (orthographic)
+};
+
+/// One model placed in the world.
+struct SceneObject {
+  std::shared_ptr<const PatchSet> surface;
+  glm::dmat4 worldFromObject{1.0};
+  int material = 0;          ///< index into Scene::materials
+  bool flipNormals = false;  ///< reverse the model's orientation (N → −N)
+};
+
+struct Scene {
+  std::vector<SceneObject> objects;
+  std::vector<Material> materials{Material{}};
+  std::vector<Light> lights;
+  glm::vec3 ambient{1.0f};  ///< Ia
+  CameraDesc camera;
+};
+
+struct RenderOptions {
+  int width = 1920;
+  int height = 1080;
+  int samplesPerPixel = 16;  ///< rounded to a square number of strata
+  uint32_t seed = 0;         ///< seeds the sample jitter: same seed, same image
+  std::string filter = "gaussian";  ///< an OpenImageIO Filter2D name
+  float filterWidth = 0.0f;  ///< pixels; 0 means the filter's recommended width
+  double shadingRate = 1.0;  ///< target micropolygon edge length, pixels
+  int tileSize = 32;         ///< pixels per tile edge
+  int threads = 0;           ///< 0: all cores
+};
+
+/// A linear float RGBA image, premultiplied by alpha (alpha = coverage), rows top to bottom.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgba;  ///< width·height·4
+
+  float* Pixel(int x, int y) { return &rgba[(size_t(y) * width + x) * 4]; }
+  const float* Pixel(int x, int y) const { return &rgba[(size_t(y) * width + x) * 4]; }
+};
+
+}  // namespace patchlight

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages patchlight builds and tests with, and only the missing ones,
+# so a second run installs nothing. Run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libosd-dev          # OpenSubdiv 3.5: subdivision limit surfaces (Bfr)
+  libeigen3-dev       # control nets of any degree, least squares
+  libglm-dev          # vector math, camera
+  libopenimageio-dev  # image output, reconstruction filters, colour maps
+  openimageio-tools   # oiiotool, used to inspect outputs
+  libtbb-dev          # tiles in parallel
+  libcli11-dev        # command line
+  nlohmann-json3-dev  # scene files
+  libgtest-dev libgmock-dev libbenchmark-dev
+  fonts-dejavu-core   # the font OpenImageIO's render_text uses for labels
+  python3 python3-matplotlib  # convergence plots of the normal study
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "patchlight: installing missing Debian packages: ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "patchlight: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,40 @@
+# surfaces: patches, their evaluation and normals, model readers, tessellation and mesh normals.
+# Knows nothing of shading or rendering (no link to either).
+add_library(surfaces)
+add_library(patchlight::surfaces ALIAS surfaces)
+
+# Core interface and Bézier patches.
+target_sources(surfaces PRIVATE
+  bezier_patch.cpp
+  normal.cpp
+  bpt_reader.cpp
+  builtin_models.cpp
+  model_info.cpp
+)
+
+# Parameter-space tessellation (grids at given edge rates, stitched).
+target_sources(surfaces PRIVATE
+  tessellation.cpp
+)
+
+# Subdivision surfaces through OpenSubdiv Bfr.
+target_sources(surfaces PRIVATE
+  obj_cage_reader.cpp
+  subdivision_surface.cpp
+)
+
+# The built-in teapot: samples/models/teapot.bpt compiled in as a string, parsed by the same
+# .bpt reader as any file.
+set(PATCHLIGHT_TEAPOT_BPT "${PROJECT_SOURCE_DIR}/samples/models/teapot.bpt")
+set(_teapot_cpp "${PROJECT_BINARY_DIR}/generated/teapot_data.cpp")
+add_custom_command(
+  OUTPUT "${_teapot_cpp}"
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PATCHLIGHT_TEAPOT_BPT} -DOUTPUT=${_teapot_cpp}
+          -DSYMBOL=kTeapotBpt -P "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+  DEPENDS "${PATCHLIGHT_TEAPOT_BPT}" "${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake"
+  COMMENT "Embedding the built-in teapot")
+target_sources(surfaces PRIVATE "${_teapot_cpp}")
+
+target_link_libraries(surfaces
+  PUBLIC patchlight_root glm::glm
+  PRIVATE patchlight_warnings Eigen3::Eigen OpenSubdiv::osdCPU TBB::tbb)

@@ -1,0 +1,104 @@
+// patchlight — surfaces: "where is the surface, and which way does it face".
+//
+// Principles (every surface kind follows them):
+//  - A surface is a PatchSet: a list of patches, each over its own parameter domain, the unit
+//    square [0,1]² (PatchDomain::Quad) or the unit triangle u,v ≥ 0, u+v ≤ 1
+//    (PatchDomain::Triangle, Loop faces).
+//  - For a Bézier patch with control points P[i][j], u runs along j (the column, the fast index
+//    in a file) and v along i (the row), so dPdu differentiates along a row.
+//  - Orientation: the normal is N = normalize(dPdu × dPdv). Whether that points out of a model
+//    is a property of the model (teapot: outward; Newell's teacup and teaspoon: inward); the
+//    renderer lights two-sided, and SceneObject::flipNormals reverses it.
+//  - Degenerate points (a collapsed edge, a pole, a vanishing Jacobian) get the limit normal
+//    from second derivatives, in the patch's orientation; where no limit exists (a cone apex)
+//    normalDefined is false and N is (0,0,0). A NaN never leaves this library.
+//  - Geometry is double precision. Evaluation is const and thread-safe: any number of threads
+//    may call Evaluate on one PatchSet at once.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <algorithm>
+#include <limits>
+#include <span>
+
+namespace patchlight {
+
+/// Axis-aligned bounding box; empty (min > max) until extended.
+struct Bounds3 {
+  glm::dvec3 min{std::numeric_limits<double>::infinity()};
+  glm::dvec3 max{-std::numeric_limits<double>::infinity()};
+
+  bool Empty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
+  void Extend(const glm::dvec3& p) {
+    min = glm::dvec3(std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z));
+    max = glm::dvec3(std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z));
+  }
+  void Extend(const Bounds3& b) {
+    if (b.Empty()) return;
+    Extend(b.min);
+    Extend(b.max);
+  }
+  glm::dvec3 Diagonal() const { return Empty() ? glm::dvec3(0.0) : max - min; }
+  glm::dvec3 Center() const { return Empty() ? glm::dvec3(0.0) : 0.5 * (min + max); }
+};
+
+/// The parameter domain of one patch.
+enum class PatchDomain {
+  Quad,      ///< the unit square [0,1]²
+  Triangle,  ///< the unit triangle u ≥ 0, v ≥ 0, u + v ≤ 1
+};
+
+/// Position, first derivatives and unit normal at one (u,v).
+struct SurfaceSample {
+  glm::dvec3 P{0.0};
+  glm::dvec3 dPdu{0.0};
+  glm::dvec3 dPdv{0.0};
+  /// Unit normal in the orientation of dPdu × dPdv, the limit at degenerate points;
+  /// (0,0,0) when normalDefined is false.
+  glm::dvec3 N{0.0};
+  /// False only where the surface has no normal at all (a cone apex).
+  bool normalDefined = false;
+};
+
+/// Second derivatives at one (u,v).
+struct SecondDerivatives {
+  glm::dvec3 d2Pduu{0.0};
+  glm::dvec3 d2Pduv{0.0};
+  glm::dvec3 d2Pdvv{0.0};
+};
+
+/// A list of patches. The hot call is batched: one virtual call evaluates a span of (u,v).
+class PatchSet {
+ public:
+  virtual ~PatchSet() = default;
+
+  virtual int NumPatches() const = 0;
+  virtual PatchDomain Domain(int patch) const = 0;
+
+  /// Evaluates patch `patch` at every uv[k] into out[k] (out.size() == uv.size()). When
+  /// `second` is not empty it has the same size and receives the second derivatives.
+  /// Coordinates outside the domain are clamped into it.
+  virtual void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
+                        std::span<SecondDerivatives> second = {}) const = 0;
+
+  /// Conservative bounds of the patch (its control hull, or tighter).
+  virtual Bounds3 PatchBounds(int patch) const = 0;
+
+  /// Bounds of the whole set.
+  Bounds3 Bounds() const {
+    Bounds3 b;
+    for (int p = 0; p < NumPatches(); ++p) b.Extend(PatchBounds(p));
+    return b;
+  }
+
+  /// Convenience: one point.
+  SurfaceSample EvaluateOne(int patch, glm::dvec2 uv) const {
+    SurfaceSample s;
+    Evaluate(patch, std::span<const glm::dvec2>(&uv, 1), std::span<SurfaceSample>(&s, 1));
+    return s;
+  }
+};
+
+}  // namespace patchlight

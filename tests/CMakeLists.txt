@@ -1,0 +1,39 @@
+# One unit_tests binary, one file per file under test (tests/<file>_test.cpp).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(unit_tests)
+
+# Bézier patches, normals, readers, built-in models.
+target_sources(unit_tests PRIVATE
+  bezier_patch_test.cpp
+  normal_test.cpp
+  bpt_reader_test.cpp
+  model_info_test.cpp
+)
+
+# Shading.
+target_sources(unit_tests PRIVATE
+  phong_test.cpp
+)
+
+# Tessellation and rendering.
+target_sources(unit_tests PRIVATE
+  tessellation_test.cpp
+  camera_test.cpp
+  render_test.cpp
+)
+
+# Subdivision surfaces.
+target_sources(unit_tests PRIVATE
+  obj_cage_reader_test.cpp
+  subdivision_surface_test.cpp
+)
+
+target_compile_definitions(unit_tests PRIVATE
+  PATCHLIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PATCHLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PATCHLIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+target_link_libraries(unit_tests PRIVATE render surfaces shading GTest::gtest_main
+                      patchlight_warnings)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
