@@ -47,7 +47,22 @@ struct Scene {
   CameraDesc camera;
 };
 
+/// What a render shows (issue 3 adds the lecture notes' modes one by one).
+enum class RenderMode {
+  Phong,      ///< per-sample lighting with the exact normal (the default)
+  PhongMesh,  ///< per-sample lighting with interpolated mesh-derived vertex normals
+  Gouraud,    ///< lighting at grid vertices, interpolated
+  Facet,      ///< each micropolygon lit with its own face normal
+  Flat,       ///< constant colour fill
+  Wireframe,  ///< patch boundaries and isoparametric lines
+  Normals,    ///< N as RGB: 0.5 + 0.5·N
+  UV,         ///< (u, v, 0)
+  Depth,      ///< camera-space depth, normalized to the visible range
+  Patch,      ///< a distinct colour per patch
+};
+
 struct RenderOptions {
+  RenderMode mode = RenderMode::Phong;
   int width = 1920;
   int height = 1080;
   int samplesPerPixel = 16;  ///< rounded to a square number of strata

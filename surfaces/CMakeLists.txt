@@ -10,6 +10,7 @@ target_sources(surfaces PRIVATE
   bpt_reader.cpp
   builtin_models.cpp
   model_info.cpp
+  model_loader.cpp
 )
 
 # Parameter-space tessellation (grids at given edge rates, stitched).
