@@ -13,9 +13,11 @@ target_sources(surfaces PRIVATE
   model_loader.cpp
 )
 
-# Parameter-space tessellation (grids at given edge rates, stitched).
+# Parameter-space tessellation (grids at given edge rates, stitched), and the closed-form
+# surfaces the tessellation and render tests use as ground truth.
 target_sources(surfaces PRIVATE
   tessellation.cpp
+  analytic_surfaces.cpp
 )
 
 # Subdivision surfaces through OpenSubdiv Bfr.
