@@ -1,0 +1,381 @@
+#include "surfaces/subdivision_surface.h"
+
+#include "surfaces/normal.h"
+
+#include <opensubdiv/bfr/limits.h>
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#include <opensubdiv/sdc/options.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace patchlight {
+namespace {
+
+namespace Bfr = OpenSubdiv::Bfr;
+namespace Far = OpenSubdiv::Far;
+namespace Sdc = OpenSubdiv::Sdc;
+
+using BfrSurface = Bfr::Surface<double>;
+
+// Bfr's approximation levels are 4-bit refinement depths like Far's adaptive isolation.
+constexpr int kMaxApproxLevel = 10;
+
+Sdc::SchemeType ToSdc(SubdivisionScheme scheme) {
+  switch (scheme) {
+    case SubdivisionScheme::Loop:
+      return Sdc::SCHEME_LOOP;
+    case SubdivisionScheme::Bilinear:
+      return Sdc::SCHEME_BILINEAR;
+    case SubdivisionScheme::Catmark:
+      break;
+  }
+  return Sdc::SCHEME_CATMARK;
+}
+
+Sdc::Options ToSdcOptions(const ObjCage& cage) {
+  Sdc::Options o;
+  switch (cage.boundary) {
+    case BoundaryInterpolation::None:
+      o.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_NONE);
+      break;
+    case BoundaryInterpolation::EdgeOnly:
+      o.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+      break;
+    case BoundaryInterpolation::EdgeAndCorner:
+      o.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+      break;
+  }
+  o.SetCreasingMethod(cage.creaseMethod == CreaseMethod::Chaikin ? Sdc::Options::CREASE_CHAIKIN
+                                                                 : Sdc::Options::CREASE_UNIFORM);
+  o.SetTriangleSubdivision(cage.smoothTriangles ? Sdc::Options::TRI_SUB_SMOOTH
+                                                : Sdc::Options::TRI_SUB_CATMARK);
+  return o;
+}
+
+// Clamps (u,v) into a patch domain. NaN goes to 0 so nothing undefined reaches Bfr.
+glm::dvec2 ClampToDomain(glm::dvec2 uv, PatchDomain domain) {
+  for (int k = 0; k < 2; ++k) uv[k] = std::isnan(uv[k]) ? 0.0 : std::clamp(uv[k], 0.0, 1.0);
+  if (domain == PatchDomain::Triangle && uv.x + uv.y > 1.0) {
+    // Closest point on the hypotenuse u + v = 1, kept inside [0,1]².
+    const double excess = 0.5 * (uv.x + uv.y - 1.0);
+    uv.x = std::clamp(uv.x - excess, 0.0, 1.0);
+    uv.y = 1.0 - uv.x;
+  }
+  return uv;
+}
+
+}  // namespace
+
+std::optional<SubdivisionScheme> ParseSubdivisionScheme(std::string_view name) {
+  if (name == "catmark") return SubdivisionScheme::Catmark;
+  if (name == "loop") return SubdivisionScheme::Loop;
+  if (name == "bilinear") return SubdivisionScheme::Bilinear;
+  return std::nullopt;
+}
+
+std::string_view SubdivisionSchemeName(SubdivisionScheme scheme) {
+  switch (scheme) {
+    case SubdivisionScheme::Loop:
+      return "loop";
+    case SubdivisionScheme::Bilinear:
+      return "bilinear";
+    case SubdivisionScheme::Catmark:
+      break;
+  }
+  return "catmark";
+}
+
+// One base face: its Bfr surface (invalid for a hole), where its patch points live, and its
+// patches.
+struct FaceRecord {
+  BfrSurface surface;
+  std::size_t pointOffset = 0;  // index of the first patch point's x in Impl::patchPoints
+  int firstPatch = 0;
+  int numPatches = 0;  // 0 hole, 1 single patch, N sub-faces
+  Bounds3 bounds;      // of all patch points
+  double lengthScale = 1.0;
+};
+
+struct SubdivisionSurface::Impl {
+  SubdivisionOptions options;
+  std::vector<FaceRecord> faces;
+  std::vector<double> patchPoints;  // xyz of every face's patch points, concatenated
+  std::vector<SubdivisionPatchFace> patchFaces;
+  PatchDomain domain = PatchDomain::Quad;  // Triangle for Loop, Quad otherwise
+  SubdivisionInfo info;
+
+  // Evaluates face `f` at sub-face coordinates `st` (already in [0,1]² or the unit triangle),
+  // derivatives with respect to `st`. For a face without sub-faces `subFace` is ignored.
+  void EvaluatePoint(const FaceRecord& f, int subFace, glm::dvec2 st, SurfaceSample& s,
+                     SecondDerivatives* second) const {
+    const Bfr::Parameterization param = f.surface.GetParameterization();
+    double uv[2] = {st.x, st.y};
+    double scale = 1.0;
+    if (param.HasSubFaces()) {
+      // Normalized sub-face (s,t) ↦ tiled (u,v) = tile + ½(s,t), so d/ds = ½ d/du.
+      const double sub[2] = {st.x, st.y};
+      param.ConvertNormalizedSubFaceToCoord(subFace, sub, uv);
+      scale = 0.5;
+    }
+    const BfrSurface::PointDescriptor desc(3);
+    const double* points = patchPoints.data() + f.pointOffset;
+    double P[3], Du[3], Dv[3], Duu[3], Duv[3], Dvv[3];
+    SecondDerivatives d2;
+    f.surface.Evaluate(uv, points, desc, P, Du, Dv);
+    s.P = glm::dvec3(P[0], P[1], P[2]);
+    s.dPdu = scale * glm::dvec3(Du[0], Du[1], Du[2]);
+    s.dPdv = scale * glm::dvec3(Dv[0], Dv[1], Dv[2]);
+    // Second derivatives only when asked for or when the normal rule needs them.
+    if (second != nullptr || IsDegenerate(s.dPdu, s.dPdv, f.lengthScale)) {
+      f.surface.Evaluate(uv, points, desc, P, Du, Dv, Duu, Duv, Dvv);
+      const double scale2 = scale * scale;
+      d2.d2Pduu = scale2 * glm::dvec3(Duu[0], Duu[1], Duu[2]);
+      d2.d2Pduv = scale2 * glm::dvec3(Duv[0], Duv[1], Duv[2]);
+      d2.d2Pdvv = scale2 * glm::dvec3(Dvv[0], Dvv[1], Dvv[2]);
+      if (second != nullptr) *second = d2;
+    }
+    const PatchDomain dom =
+        param.GetType() == Bfr::Parameterization::TRI ? PatchDomain::Triangle : PatchDomain::Quad;
+    ComputeNormal(st, dom, s, d2, f.lengthScale);
+  }
+};
+
+SubdivisionSurface::SubdivisionSurface(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SubdivisionSurface::~SubdivisionSurface() = default;
+
+std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& cage,
+                                                               const SubdivisionOptions& options,
+                                                               std::string& error) {
+  const std::string& name = cage.name.empty() ? std::string("<cage>") : cage.name;
+  auto fail = [&](const std::string& what) -> std::unique_ptr<SubdivisionSurface> {
+    error = name + ": " + what;
+    return nullptr;
+  };
+  if (options.approxLevelSmooth < 1 || options.approxLevelSmooth > kMaxApproxLevel ||
+      options.approxLevelSharp < 1 || options.approxLevelSharp > kMaxApproxLevel)
+    return fail("approximation levels must be in 1.." + std::to_string(kMaxApproxLevel) +
+                ", got smooth " + std::to_string(options.approxLevelSmooth) + " and sharp " +
+                std::to_string(options.approxLevelSharp));
+  if (cage.faceSizes.empty()) return fail("no faces");
+  if (cage.faceLines.size() != cage.faceSizes.size())
+    return fail("internal: faceLines and faceSizes differ in size");
+
+  // Scheme rules the reader cannot know: Loop takes triangles only; Bfr bounds the face size.
+  for (int f = 0; f < cage.NumFaces(); ++f) {
+    const int n = cage.faceSizes[f];
+    const std::string where = name + ":" + std::to_string(cage.faceLines[f]) + ": ";
+    if (options.scheme == SubdivisionScheme::Loop && n != 3) {
+      error = where + "face has " + std::to_string(n) +
+              " vertices; the loop scheme takes triangles only";
+      return nullptr;
+    }
+    if (n > Bfr::Limits::MaxFaceSize()) {
+      error = where + "face has " + std::to_string(n) + " vertices; at most " +
+              std::to_string(Bfr::Limits::MaxFaceSize()) + " are supported";
+      return nullptr;
+    }
+  }
+
+  // Base mesh → Far::TopologyDescriptor (crease and corner weights are float in Far).
+  std::vector<Far::Index> creasePairs;
+  std::vector<float> creaseWeights;
+  for (const CageCrease& c : cage.creases) {
+    creasePairs.push_back(c.v0);
+    creasePairs.push_back(c.v1);
+    creaseWeights.push_back(static_cast<float>(c.sharpness));
+  }
+  std::vector<Far::Index> cornerVertices;
+  std::vector<float> cornerWeights;
+  for (const CageCorner& c : cage.corners) {
+    cornerVertices.push_back(c.vertex);
+    cornerWeights.push_back(static_cast<float>(c.sharpness));
+  }
+  Far::TopologyDescriptor desc;
+  desc.numVertices = cage.NumVertices();
+  desc.numFaces = cage.NumFaces();
+  desc.numVertsPerFace = cage.faceSizes.data();
+  desc.vertIndicesPerFace = cage.faceIndices.data();
+  desc.numCreases = static_cast<int>(cage.creases.size());
+  desc.creaseVertexIndexPairs = creasePairs.data();
+  desc.creaseWeights = creaseWeights.data();
+  desc.numCorners = static_cast<int>(cage.corners.size());
+  desc.cornerVertexIndices = cornerVertices.data();
+  desc.cornerWeights = cornerWeights.data();
+  desc.numHoles = static_cast<int>(cage.holes.size());
+  desc.holeIndices = cage.holes.data();
+
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> refiner(
+      Factory::Create(desc, Factory::Options(ToSdc(options.scheme), ToSdcOptions(cage))));
+  if (!refiner) return fail("OpenSubdiv rejected the mesh topology");
+
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->domain =
+      options.scheme == SubdivisionScheme::Loop ? PatchDomain::Triangle : PatchDomain::Quad;
+
+  // Bfr surfaces, built once per face so evaluation never touches the factory or its cache
+  // (the default cache is not thread-safe). The factory and refiner are dropped at the end;
+  // a Bfr::Surface keeps what it needs (irregular patch trees are shared by reference count).
+  Bfr::RefinerSurfaceFactory<>::Options factoryOptions;
+  factoryOptions.SetApproxLevelSmooth(options.approxLevelSmooth);
+  factoryOptions.SetApproxLevelSharp(options.approxLevelSharp);
+  Bfr::RefinerSurfaceFactory<> factory(*refiner, factoryOptions);
+
+  std::vector<double> meshPoints;
+  meshPoints.reserve(3 * cage.positions.size());
+  for (const glm::dvec3& p : cage.positions) meshPoints.insert(meshPoints.end(), {p.x, p.y, p.z});
+
+  impl->faces.resize(cage.NumFaces());
+  SubdivisionInfo& info = impl->info;
+  for (int f = 0; f < cage.NumFaces(); ++f) {
+    FaceRecord& rec = impl->faces[f];
+    rec.firstPatch = static_cast<int>(impl->patchFaces.size());
+    if (!factory.InitVertexSurface(f, &rec.surface)) continue;  // a hole, or no limit surface
+    const int numPoints = rec.surface.GetNumPatchPoints();
+    rec.pointOffset = impl->patchPoints.size();
+    impl->patchPoints.resize(rec.pointOffset + 3 * static_cast<std::size_t>(numPoints));
+    double* points = impl->patchPoints.data() + rec.pointOffset;
+    rec.surface.PreparePatchPoints(meshPoints.data(), BfrSurface::PointDescriptor(3), points,
+                                   BfrSurface::PointDescriptor(3));
+    for (int k = 0; k < numPoints; ++k)
+      rec.bounds.Extend(glm::dvec3(points[3 * k], points[3 * k + 1], points[3 * k + 2]));
+    const double diagonal = glm::length(rec.bounds.Diagonal());
+    rec.lengthScale = diagonal > 0.0 && std::isfinite(diagonal) ? diagonal : 1.0;
+    const Bfr::Parameterization param = rec.surface.GetParameterization();
+    rec.numPatches = param.HasSubFaces() ? param.GetFaceSize() : 1;
+    for (int s = 0; s < rec.numPatches; ++s) impl->patchFaces.push_back({f, s});
+    if (!rec.surface.IsRegular()) ++info.irregularFaces;
+  }
+
+  // Counts for `patchlight info`, from the base level of the refiner.
+  const Far::TopologyLevel& level = refiner->GetLevel(0);
+  info.faces = level.GetNumFaces();
+  info.patches = static_cast<int>(impl->patchFaces.size());
+  for (int f = 0; f < level.GetNumFaces(); ++f) info.holes += level.IsFaceHole(f) ? 1 : 0;
+  for (int e = 0; e < level.GetNumEdges(); ++e) info.boundaryEdges += level.IsEdgeBoundary(e);
+  for (int v = 0; v < level.GetNumVertices(); ++v) {
+    if (!level.GetVertexFaces(v).empty() && !level.IsVertexValenceRegular(v))
+      ++info.extraordinaryVertices;
+  }
+  // Creases and corners as tagged in the cage (Far also marks boundary edges and, with
+  // edge-and-corner interpolation, boundary corners sharp; those are not counted).
+  for (const CageCrease& c : cage.creases) {
+    const Far::Index e = level.FindEdge(c.v0, c.v1);
+    if (c.sharpness > 0.0 && e != Far::INDEX_INVALID && !level.IsEdgeBoundary(e)) ++info.creases;
+  }
+  for (const CageCorner& c : cage.corners) info.corners += c.sharpness > 0.0 ? 1 : 0;
+  info.memoryBytes = impl->faces.capacity() * sizeof(FaceRecord) +
+                     impl->patchPoints.capacity() * sizeof(double) +
+                     impl->patchFaces.capacity() * sizeof(SubdivisionPatchFace);
+  return std::unique_ptr<SubdivisionSurface>(new SubdivisionSurface(std::move(impl)));
+}
+
+int SubdivisionSurface::NumPatches() const {
+  return static_cast<int>(impl_->patchFaces.size());
+}
+
+PatchDomain SubdivisionSurface::Domain(int patch) const {
+  assert(patch >= 0 && patch < NumPatches());
+  (void)patch;
+  return impl_->domain;
+}
+
+void SubdivisionSurface::Evaluate(int patch, std::span<const glm::dvec2> uv,
+                                  std::span<SurfaceSample> out,
+                                  std::span<SecondDerivatives> second) const {
+  assert(patch >= 0 && patch < NumPatches());
+  assert(out.size() == uv.size() && (second.empty() || second.size() == uv.size()));
+  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
+  const FaceRecord& rec = impl_->faces[pf.face];
+  for (std::size_t k = 0; k < uv.size(); ++k) {
+    impl_->EvaluatePoint(rec, pf.subFace, ClampToDomain(uv[k], impl_->domain), out[k],
+                         second.empty() ? nullptr : &second[k]);
+  }
+}
+
+Bounds3 SubdivisionSurface::PatchBounds(int patch) const {
+  assert(patch >= 0 && patch < NumPatches());
+  return impl_->faces[impl_->patchFaces[patch].face].bounds;
+}
+
+SubdivisionPatchFace SubdivisionSurface::PatchFace(int patch) const {
+  assert(patch >= 0 && patch < NumPatches());
+  return impl_->patchFaces[patch];
+}
+
+int SubdivisionSurface::FacePatch(int face, int subFace) const {
+  if (face < 0 || face >= NumFaces()) return -1;
+  const FaceRecord& rec = impl_->faces[face];
+  if (subFace < 0 || subFace >= rec.numPatches) return -1;
+  return rec.firstPatch + subFace;
+}
+
+int SubdivisionSurface::NumFaces() const {
+  return static_cast<int>(impl_->faces.size());
+}
+
+int SubdivisionSurface::NumFacePatches(int face) const {
+  assert(face >= 0 && face < NumFaces());
+  return impl_->faces[face].numPatches;
+}
+
+void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
+                                      std::span<SurfaceSample> out,
+                                      std::span<SecondDerivatives> second) const {
+  assert(face >= 0 && face < NumFaces());
+  assert(out.size() == uv.size() && (second.empty() || second.size() == uv.size()));
+  const FaceRecord& rec = impl_->faces[face];
+  for (std::size_t k = 0; k < uv.size(); ++k) {
+    SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
+    if (rec.numPatches == 0) {  // a hole: no surface here
+      out[k] = SurfaceSample{};
+      if (d2 != nullptr) *d2 = SecondDerivatives{};
+      continue;
+    }
+    const Bfr::Parameterization param = rec.surface.GetParameterization();
+    if (!param.HasSubFaces()) {
+      impl_->EvaluatePoint(rec, 0, ClampToDomain(uv[k], impl_->domain), out[k], d2);
+      continue;
+    }
+    // Tiled (u,v): pick the sub-face (Bfr clamps the tile), then clamp within it. The tiling
+    // width d is where vertex 1.. first wraps to the next row (vertex k sits at (k mod d,
+    // k div d)); the coordinate is bounded by it first so Bfr sees nothing far out of domain.
+    int width = 1;
+    for (double c[2]; width < param.GetFaceSize(); ++width) {
+      param.GetVertexCoord(width, c);
+      if (c[1] > 0.0) break;
+    }
+    double tiled[2];
+    for (int j = 0; j < 2; ++j)
+      tiled[j] = std::isnan(uv[k][j]) ? 0.0 : std::clamp(uv[k][j], 0.0, double(width));
+    double sub[2];
+    const int subFace = param.ConvertCoordToNormalizedSubFace(tiled, sub);
+    const glm::dvec2 st = ClampToDomain(glm::dvec2(sub[0], sub[1]), PatchDomain::Quad);
+    impl_->EvaluatePoint(rec, subFace, st, out[k], d2);
+    // Back from normalized sub-face to tiled coordinates: d/du = 2 d/ds.
+    out[k].dPdu *= 2.0;
+    out[k].dPdv *= 2.0;
+    if (d2 != nullptr) {
+      d2->d2Pduu *= 4.0;
+      d2->d2Pduv *= 4.0;
+      d2->d2Pdvv *= 4.0;
+    }
+  }
+}
+
+const SubdivisionInfo& SubdivisionSurface::Info() const {
+  return impl_->info;
+}
+const SubdivisionOptions& SubdivisionSurface::Options() const {
+  return impl_->options;
+}
+
+}  // namespace patchlight

@@ -1,0 +1,124 @@
+// patchlight — surfaces: subdivision limit surfaces (Catmull-Clark, Loop, bilinear) through
+// OpenSubdiv's Bfr API.
+//
+// Principles:
+//  - The base mesh is an ObjCage (surfaces/obj_cage_reader.h); creases, corners, holes, boundary
+//    interpolation and the crease method are honoured as OpenSubdiv defines them.
+//  - Patches: a quad face (Catmull-Clark, bilinear) is one Quad-domain patch over Bfr's own
+//    (u,v) of the face: u along the edge from its first to its second vertex, v from the first
+//    to its last. A Loop triangle is one Triangle-domain patch (vertex 0 at (0,0), 1 at (1,0),
+//    2 at (0,1)). Any other face (an N-gon under Catmull-Clark or bilinear, triangles included)
+//    is split by Bfr into N quad sub-faces (Parameterization::QUAD_SUBFACES); each sub-face is
+//    its own Quad-domain patch over Bfr's *normalized* sub-face coordinates: sub-face k has
+//    corners (0,0) = face vertex k, (1,0) = midpoint of edge k (vertex k → k+1), (1,1) = the
+//    face centre, (0,1) = midpoint of edge k−1. Holes produce no patches.
+//  - Orientation: N = normalize(dPdu × dPdv), which for OpenSubdiv's counter-clockwise faces
+//    points out of a closed shape. Degenerate points get the shared rule of surfaces/normal.h
+//    from Bfr's second derivatives.
+//  - Watertight: the limit surface is continuous across faces, so a point of a shared edge
+//    evaluates to the same position (to rounding, ~1e-15 × size) from both patches.
+//  - Irregular faces are Bfr's approximation at the approximation levels of
+//    SubdivisionOptions (Bfr's defaults: smooth 2, sharp 6); regular faces are exact bicubic
+//    B-spline (Catmull-Clark) or quartic box-spline (Loop) patches.
+//  - Threading: every face's Bfr::Surface and its patch points are built once, in the
+//    constructor; Evaluate only reads them, so any number of threads may evaluate at once.
+//  - OpenSubdiv types stay in subdivision_surface.cpp.
+#pragma once
+
+#include "surfaces/obj_cage_reader.h"
+#include "surfaces/surface.h"
+
+#include <glm/vec2.hpp>
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace patchlight {
+
+enum class SubdivisionScheme {
+  Catmark,   ///< Catmull-Clark (any polygons)
+  Loop,      ///< Loop (triangles only)
+  Bilinear,  ///< bilinear (the cage's own polygons, flat)
+};
+
+/// "catmark" | "loop" | "bilinear" → the scheme; nullopt for anything else.
+std::optional<SubdivisionScheme> ParseSubdivisionScheme(std::string_view name);
+/// The scheme's name as ParseSubdivisionScheme accepts it.
+std::string_view SubdivisionSchemeName(SubdivisionScheme scheme);
+
+/// How to build a SubdivisionSurface.
+struct SubdivisionOptions {
+  SubdivisionScheme scheme = SubdivisionScheme::Catmark;
+  int approxLevelSmooth = 2;  ///< Bfr's refinement level for smooth irregular features (1..10)
+  int approxLevelSharp = 6;   ///< Bfr's refinement level for sharp features (1..10)
+};
+
+/// Counts for `patchlight info`.
+struct SubdivisionInfo {
+  int faces = 0;                  ///< base faces, holes included
+  int patches = 0;                ///< patches of the PatchSet
+  int irregularFaces = 0;         ///< faces Bfr does not represent as a single regular patch
+  int extraordinaryVertices = 0;  ///< interior valence ≠ regular, or boundary valence ≠ regular
+  int creases = 0;                ///< edges with sharpness > 0
+  int corners = 0;                ///< vertices with sharpness > 0
+  int holes = 0;
+  int boundaryEdges = 0;
+  std::size_t memoryBytes = 0;  ///< Bfr surfaces + patch points kept for evaluation
+};
+
+/// Which part of a base face a patch covers.
+struct SubdivisionPatchFace {
+  int face = 0;     ///< base face (cage face index)
+  int subFace = 0;  ///< Bfr sub-face (0 for a face that is a single patch)
+};
+
+/// A subdivision limit surface as a PatchSet.
+class SubdivisionSurface final : public PatchSet {
+ public:
+  /// Builds the surface; nullptr and a one-line `error` (naming the cage and, where it applies,
+  /// the line of the offending face) when the cage does not suit the scheme (a non-triangle
+  /// face under Loop, a face larger than Bfr supports) or OpenSubdiv rejects its topology.
+  static std::unique_ptr<SubdivisionSurface> Create(const ObjCage& cage,
+                                                    const SubdivisionOptions& options,
+                                                    std::string& error);
+  ~SubdivisionSurface() override;
+
+  int NumPatches() const override;
+  PatchDomain Domain(int patch) const override;
+  void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
+                std::span<SecondDerivatives> second = {}) const override;
+  /// The bounds of all Bfr patch points of the patch's face (a convex hull that contains it).
+  Bounds3 PatchBounds(int patch) const override;
+
+  /// The base face and sub-face of a patch.
+  SubdivisionPatchFace PatchFace(int patch) const;
+  /// The patch of (face, subFace), or −1 for a hole or a sub-face that does not exist.
+  int FacePatch(int face, int subFace = 0) const;
+  int NumFaces() const;
+  /// Patches of a face: 0 (hole), 1 (quad, Loop triangle) or the face size (sub-faces).
+  int NumFacePatches(int face) const;
+
+  /// Evaluates base face `face` in Bfr's parameterization of the whole face: for a quad u along
+  /// the edge from its first to its second vertex and v from the first to its last; for a Loop
+  /// triangle the unit triangle; for an N-gon the tiled (u,v) of QUAD_SUBFACES (sub-face k over
+  /// [k mod d, k mod d + ½] × [k div d, k div d + ½], d = Bfr's tiling width). Derivatives are
+  /// with respect to those coordinates. Coordinates are clamped into the face's domain. A hole
+  /// yields samples with normalDefined = false and zero vectors.
+  void EvaluateFace(int face, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
+                    std::span<SecondDerivatives> second = {}) const;
+
+  const SubdivisionInfo& Info() const;
+  const SubdivisionOptions& Options() const;
+
+ private:
+  struct Impl;
+  explicit SubdivisionSurface(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace patchlight
