@@ -1,0 +1,120 @@
+// Camera: look-at view transform plus a perspective or orthographic raster mapping.
+#include "render/camera.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace patchlight {
+namespace {
+
+// An up vector usable with lookAt: `up` unless it is (nearly) parallel to the view direction.
+glm::dvec3 UsableUp(const glm::dvec3& forward, const glm::dvec3& up) {
+  const double lenUp = glm::length(up);
+  if (lenUp > 0.0 && glm::length(glm::cross(forward, up / lenUp)) > 1e-6) return up / lenUp;
+  const glm::dvec3 alt = std::abs(forward.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+  return alt;
+}
+
+}  // namespace
+
+Camera::Camera(const CameraDesc& desc, int width, int height)
+    : desc_(desc), width_(width), height_(height) {
+  glm::dvec3 f = desc.target - desc.eye;
+  const double len = glm::length(f);
+  forward_ = len > 0.0 ? f / len : glm::dvec3(0, 0, -1);
+  const glm::dvec3 up = UsableUp(forward_, desc.up);
+  desc_.up = up;
+  cameraFromWorld_ = glm::lookAt(desc.eye, desc.eye + forward_, up);
+  worldFromCamera_ = glm::inverse(cameraFromWorld_);
+  if (Orthographic()) {
+    // Ortho: raster = centre ± (H / orthoHeight)·(x, y).
+    scale_ = height / std::max(desc.orthoHeight, 1e-300);
+  } else {
+    // Perspective: raster = centre ± (H/2)/tan(fov/2)·(x, y)/depth.
+    const double halfFov = 0.5 * glm::radians(std::clamp(desc.fovDegrees, 1e-3, 179.0));
+    scale_ = 0.5 * height / std::tan(halfFov);
+  }
+}
+
+glm::dvec3 Camera::CameraFromWorld(const glm::dvec3& p) const {
+  return glm::dvec3(cameraFromWorld_ * glm::dvec4(p, 1.0));
+}
+
+glm::dvec3 Camera::RasterFromCamera(const glm::dvec3& p) const {
+  const double depth = -p.z;
+  // Raster y runs down while camera y runs up: hence the minus on y.
+  const double k = Orthographic() ? scale_ : scale_ / depth;
+  return glm::dvec3(0.5 * width_ + k * p.x, 0.5 * height_ - k * p.y, depth);
+}
+
+glm::dvec3 Camera::ToEye(const glm::dvec3& p) const {
+  if (Orthographic()) return -forward_;
+  const glm::dvec3 d = desc_.eye - p;
+  const double len = glm::length(d);
+  return len > 0.0 ? d / len : -forward_;
+}
+
+CameraDesc FrameBounds(const Bounds3& bounds, double aspect) {
+  CameraDesc desc;
+  desc.fovDegrees = 30.0;
+  desc.up = glm::dvec3(0, 0, 1);
+  if (bounds.Empty()) return desc;
+  const glm::dvec3 c = bounds.Center();
+  desc.target = c;
+  // Three-quarter view from the front (−y), to the right (+x) and above (+z).
+  const glm::dvec3 toEye = glm::normalize(glm::dvec3(0.5, -1.0, 0.65));
+  const glm::dvec3 forward = -toEye;
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, desc.up));
+  const glm::dvec3 camUp = glm::cross(right, forward);
+  constexpr double kMargin = 0.05;
+  const double tanV = std::tan(0.5 * glm::radians(desc.fovDegrees)) * (1.0 - kMargin);
+  const double tanH = tanV * std::max(aspect, 1e-6);
+  // Each corner q must satisfy |x| ≤ tanH·depth and |y| ≤ tanV·depth with depth = D − z, where
+  // (x, y, z) are its coordinates along (right, camUp, toEye) about the target.
+  const double radius = 0.5 * glm::length(bounds.Diagonal());
+  double distance = radius * 1e-3 + 1e-9;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 q((k & 1) ? bounds.max.x : bounds.min.x, (k & 2) ? bounds.max.y : bounds.min.y,
+                       (k & 4) ? bounds.max.z : bounds.min.z);
+    const glm::dvec3 r = q - c;
+    const double x = glm::dot(r, right), y = glm::dot(r, camUp), z = glm::dot(r, toEye);
+    distance = std::max(
+        {distance, z + std::abs(x) / tanH, z + std::abs(y) / tanV, z + 0.01 * radius + 1e-9});
+  }
+  desc.eye = c + distance * toEye;
+  // Orthographic users get the same framing: the view height that fits at the target depth.
+  desc.orthoHeight = 2.0 * distance * std::tan(0.5 * glm::radians(desc.fovDegrees));
+  return desc;
+}
+
+std::vector<Light> DefaultLights(const CameraDesc& camera, const Bounds3& bounds) {
+  const glm::dvec3 target = bounds.Empty() ? camera.target : bounds.Center();
+  glm::dvec3 toEye = camera.eye - target;
+  double distance = glm::length(toEye);
+  if (distance <= 0.0) {
+    toEye = glm::dvec3(0, -1, 0);
+    distance = 1.0;
+  }
+  toEye /= distance;
+  const glm::dvec3 up = UsableUp(-toEye, camera.up);
+  const glm::dvec3 right = glm::normalize(glm::cross(-toEye, up));
+  const glm::dvec3 camUp = glm::cross(right, -toEye);
+
+  // Key: a point light up and to the left of the camera, a bit nearer the model, so the
+  // highlight lands on the upper-left of the surfaces facing the viewer.
+  Light key;
+  key.type = LightType::Point;
+  key.position = glm::vec3(target + distance * (0.8 * toEye - 0.6 * right + 0.7 * camUp));
+  key.intensity = glm::vec3(0.9f);
+  // Fill: a dim, slightly cool directional light from the lower right of the camera.
+  Light fill;
+  fill.type = LightType::Directional;
+  fill.direction = glm::vec3(glm::normalize(-(0.6 * toEye + 0.8 * right - 0.3 * camUp)));
+  fill.intensity = glm::vec3(0.22f, 0.25f, 0.3f);
+  return {key, fill};
+}
+
+}  // namespace patchlight

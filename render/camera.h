@@ -1,0 +1,66 @@
+// patchlight — render: the camera (world → raster) and defaults chosen from a model's bounds.
+//
+// Conventions: right-handed, looking down −z in camera space; cameraFromWorld comes from
+// glm::lookAt(eye, target, up). Raster space has x to the right and y down, in pixels, with
+// the image's top-left corner at (0,0), so pixel (i,j)'s centre is (i + 0.5, j + 0.5). Depth is
+// the camera-space distance in front of the eye along the view axis (−z_camera).
+#pragma once
+
+#include "render/scene.h"
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <vector>
+
+namespace patchlight {
+
+/// A perspective or orthographic camera for an image of width × height pixels.
+class Camera {
+ public:
+  Camera(const CameraDesc& desc, int width, int height);
+
+  /// Camera-space point: right-handed, the eye at the origin looking down −z.
+  glm::dvec3 CameraFromWorld(const glm::dvec3& pWorld) const;
+  /// (raster x, raster y, depth) of a camera-space point; depth = −z. For perspective the
+  /// point must be in front of the eye (depth > 0) for x, y to mean anything.
+  glm::dvec3 RasterFromCamera(const glm::dvec3& pCamera) const;
+  glm::dvec3 RasterFromWorld(const glm::dvec3& pWorld) const {
+    return RasterFromCamera(CameraFromWorld(pWorld));
+  }
+  /// Unit vector from a world point toward the eye (the V of the Phong model); for an
+  /// orthographic camera the same everywhere (the reverse of the view direction).
+  glm::dvec3 ToEye(const glm::dvec3& pWorld) const;
+
+  const glm::dmat4& cameraFromWorld() const { return cameraFromWorld_; }
+  const glm::dmat4& worldFromCamera() const { return worldFromCamera_; }
+  bool Orthographic() const { return desc_.projection == Projection::Orthographic; }
+  const CameraDesc& Desc() const { return desc_; }
+  glm::dvec3 Eye() const { return desc_.eye; }
+  /// Unit viewing direction in world space (from the eye toward the target).
+  glm::dvec3 Forward() const { return forward_; }
+  int Width() const { return width_; }
+  int Height() const { return height_; }
+  /// Pixels per camera-space unit at depth 1 (perspective) or everywhere (orthographic).
+  double PixelsPerUnit() const { return scale_; }
+
+ private:
+  CameraDesc desc_;
+  int width_, height_;
+  glm::dmat4 cameraFromWorld_, worldFromCamera_;
+  glm::dvec3 forward_;
+  double scale_;  // raster pixels per unit of x/depth (perspective) or of x (orthographic)
+};
+
+/// A camera that frames `bounds` for an image of the given aspect (width / height): a
+/// three-quarter view from the front (−y), right (+x) and above, +z up (models that are y-up,
+/// like Newell's teacup, need an explicit camera), 30° vertical field of view, every corner of
+/// the bounds inside the image with a 5% margin. orthoHeight is set to the same framing.
+CameraDesc FrameBounds(const Bounds3& bounds, double aspect);
+
+/// Lights for a scene that names none: a white key point light above, left of and behind the
+/// camera (a visible highlight on the near side), and a dimmer cool directional fill from the
+/// lower right.
+std::vector<Light> DefaultLights(const CameraDesc& camera, const Bounds3& bounds);
+
+}  // namespace patchlight
