@@ -10,6 +10,11 @@ target_sources(render PRIVATE
   renderer.cpp
   image_io.cpp
 )
+# Scene files (JSON) and the command line's light/material/mode shorthands.
+target_sources(render PRIVATE
+  scene_file.cpp
+)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
-  PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb)
+  PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb
+  PRIVATE nlohmann_json::nlohmann_json)

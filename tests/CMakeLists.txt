@@ -12,9 +12,10 @@ target_sources(unit_tests PRIVATE
   model_info_test.cpp
 )
 
-# Shading.
+# Shading, and scene files.
 target_sources(unit_tests PRIVATE
   phong_test.cpp
+  scene_file_test.cpp
 )
 
 # Tessellation and rendering.

@@ -1,0 +1,744 @@
+// Scene files: JSON → the aggregates of render/scene.h, and the command line's shorthands.
+//
+// nlohmann-json stays inside this file. Its parse exceptions are caught here and turned into
+// the one-line error contract of scene_file.h; nothing is thrown past ReadSceneText.
+
+#include "render/scene_file.h"
+
+#include "shading/materials.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+
+namespace patchlight {
+namespace {
+
+// Keys keep their file order, so materials are numbered as written.
+using Json = nlohmann::ordered_json;
+
+constexpr std::array<std::string_view, 10> kModeNames = {"phong", "phong-mesh", "gouraud", "facet",
+                                                         "flat",  "wireframe",  "normals", "uv",
+                                                         "depth", "patch"};
+constexpr std::array<RenderMode, 10> kModes = {
+    RenderMode::Phong, RenderMode::PhongMesh, RenderMode::Gouraud, RenderMode::Facet,
+    RenderMode::Flat,  RenderMode::Wireframe, RenderMode::Normals, RenderMode::UV,
+    RenderMode::Depth, RenderMode::Patch};
+
+// OpenImageIO 2.4 Filter2D names, aliases included (src/libutil/filter.cpp). Kept as a list so
+// this file need not include OpenImageIO (only image and film code talk to it).
+constexpr std::array<std::string_view, 20> kFilterNames = {
+    "box",           "triangle",        "gaussian", "sharp-gaussian", "catmull-rom",
+    "catrom",        "blackman-harris", "sinc",     "lanczos3",       "lanczos",
+    "nuke-lanczos6", "radial-lanczos3", "mitchell", "bspline",        "b-spline",
+    "disk",          "cubic",           "keys",     "simon",          "rifman"};
+
+// Subdivision schemes an object may name; the same three the model loader accepts.
+constexpr std::array<std::string_view, 3> kSchemes = {"catmark", "loop", "bilinear"};
+
+template <size_t N>
+bool Contains(const std::array<std::string_view, N>& names, std::string_view name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+template <typename Range>
+std::string JoinNames(const Range& names) {
+  std::string out;
+  for (std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
+std::string Fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+bool IsZero(glm::dvec3 v) {
+  return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
+}
+
+// Light validation shared by the scene file and the --light shorthand: the first bad field's
+// key and what was expected, or nothing.
+struct FieldError {
+  std::string key;
+  std::string message;
+};
+
+std::optional<FieldError> CheckLight(const Light& l) {
+  auto nonNegative = [](glm::vec3 c) { return c.r >= 0.0f && c.g >= 0.0f && c.b >= 0.0f; };
+  if (!nonNegative(l.intensity)) return FieldError{"intensity", "expected 3 numbers ≥ 0"};
+  if (l.type != LightType::Point && glm::length(l.direction) == 0.0f)
+    return FieldError{"direction", "expected a non-zero vector"};
+  if (l.type != LightType::Directional && !AttenuationValid(l.attenuation))
+    return FieldError{"attenuation",
+                      "expected [a,b,c] with a + b·q + c·q² > 0 for every distance q ≥ 0"};
+  if (l.type == LightType::Spot) {
+    if (!(l.coneAngle > 0.0f && l.coneAngle < 180.0f))
+      return FieldError{"cone_angle", "expected degrees in (0, 180), got " + Fmt(l.coneAngle)};
+    if (!(l.coneDelta >= 0.0f && l.coneDelta <= l.coneAngle))
+      return FieldError{"cone_delta", "expected degrees in [0, cone_angle = " + Fmt(l.coneAngle) +
+                                          "], got " + Fmt(l.coneDelta)};
+    if (!(l.exponent >= 0.0f))
+      return FieldError{"exponent", "expected a number ≥ 0, got " + Fmt(l.exponent)};
+  }
+  return std::nullopt;
+}
+
+// JSON Pointer escaping (RFC 6901): '~' → "~0", '/' → "~1".
+std::string PointerToken(std::string_view key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
+  }
+  return out;
+}
+
+// Walks one parsed document; the first failure is kept, later calls return false at once.
+class Reader {
+ public:
+  Reader(std::string displayName, std::string baseDir)
+      : name_(std::move(displayName)), baseDir_(std::move(baseDir)) {}
+
+  const std::string& Error() const { return error_; }
+
+  bool Fail(const std::string& path, const std::string& what) {
+    if (error_.empty()) error_ = name_ + ": " + (path.empty() ? "/" : path) + ": " + what;
+    return false;
+  }
+
+  // `j` must be an object whose keys are all in `allowed`.
+  bool Keys(const Json& j, const std::string& path,
+            std::initializer_list<std::string_view> allowed) {
+    if (!j.is_object()) return Fail(path, "expected an object");
+    for (const auto& [key, value] : j.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        return Fail(path + "/" + PointerToken(key),
+                    "unknown key (expected one of " + JoinNames(allowed) + ")");
+    }
+    return true;
+  }
+
+  bool Number(const Json& j, const std::string& path, double* out) {
+    if (!j.is_number()) return Fail(path, "expected a number");
+    *out = j.get<double>();
+    return true;
+  }
+  bool Number(const Json& j, const std::string& path, float* out) {
+    double d = 0.0;
+    if (!Number(j, path, &d)) return false;
+    if (!std::isfinite(float(d))) return Fail(path, "number out of range, got " + Fmt(d));
+    *out = float(d);
+    return true;
+  }
+  // A number with a lower bound (inclusive or strict) and an optional upper bound.
+  template <typename T>
+  bool Number(const Json& j, const std::string& path, T* out, double lo, bool strict,
+              double hi = INFINITY) {
+    if (!Number(j, path, out)) return false;
+    const double v = double(*out);
+    if ((strict ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+      std::string range = std::string(strict ? "> " : "≥ ") + Fmt(lo);
+      if (std::isfinite(hi)) range += " and ≤ " + Fmt(hi);
+      return Fail(path, "expected a number " + range + ", got " + Fmt(v));
+    }
+    return true;
+  }
+  bool Integer(const Json& j, const std::string& path, int64_t* out, int64_t lo, int64_t hi) {
+    if (!j.is_number_integer()) return Fail(path, "expected an integer");
+    if (j.is_number_unsigned() && j.get<uint64_t>() > uint64_t(INT64_MAX))
+      return Fail(path, "integer out of range");
+    *out = j.get<int64_t>();
+    if (*out < lo || *out > hi)
+      return Fail(path, "expected an integer in [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "], got " + std::to_string(*out));
+    return true;
+  }
+  bool Integer(const Json& j, const std::string& path, int* out, int64_t lo, int64_t hi) {
+    int64_t v;
+    if (!Integer(j, path, &v, lo, hi)) return false;
+    *out = int(v);
+    return true;
+  }
+  bool String(const Json& j, const std::string& path, std::string* out) {
+    if (!j.is_string()) return Fail(path, "expected a string");
+    *out = j.get<std::string>();
+    return true;
+  }
+  bool Bool(const Json& j, const std::string& path, bool* out) {
+    if (!j.is_boolean()) return Fail(path, "expected true or false");
+    *out = j.get<bool>();
+    return true;
+  }
+  bool Vec3(const Json& j, const std::string& path, glm::dvec3* out) {
+    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
+        !j[2].is_number())
+      return Fail(path, "expected an array of 3 numbers");
+    *out = glm::dvec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+    return true;
+  }
+  bool Vec3(const Json& j, const std::string& path, glm::vec3* out) {
+    glm::dvec3 d;
+    if (!Vec3(j, path, &d)) return false;
+    const glm::vec3 f(d);
+    if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
+      return Fail(path, "numbers out of range");
+    *out = f;
+    return true;
+  }
+  bool Colour(const Json& j, const std::string& path, glm::vec3* out) {
+    if (!Vec3(j, path, out)) return false;
+    if (out->r < 0.0f || out->g < 0.0f || out->b < 0.0f)
+      return Fail(path, "expected 3 numbers ≥ 0 (linear RGB)");
+    return true;
+  }
+  bool NonZero(const Json& j, const std::string& path, glm::dvec3* out) {
+    if (!Vec3(j, path, out)) return false;
+    if (IsZero(*out)) return Fail(path, "expected a non-zero vector");
+    return true;
+  }
+
+  bool ReadImage(const Json& j, SceneFile* s);
+  bool ReadRender(const Json& j, SceneFile* s);
+  bool ReadCamera(const Json& j, SceneFile* s);
+  bool ReadLight(const Json& j, const std::string& path, Light* light);
+  bool ReadMaterial(const Json& j, const std::string& path, Material* m);
+  bool ReadObject(const Json& j, const std::string& path, ObjectDesc* o);
+  bool ReadDocument(const Json& root, SceneFile* s);
+
+ private:
+  std::string name_;
+  std::string baseDir_;
+  std::string error_;
+};
+
+bool Reader::ReadImage(const Json& j, SceneFile* s) {
+  if (!Keys(j, "/image", {"width", "height", "spp", "filter", "filter_width", "seed", "output"}))
+    return false;
+  RenderOptions& o = s->options;
+  SceneFileGiven& g = s->given;
+  constexpr int64_t kMaxSize = 65536;  // sanity bound: 64K × 64K pixels is already ~68 GB RGBA
+  if (j.contains("width") &&
+      !(g.width = Integer(j["width"], "/image/width", &o.width, 1, kMaxSize)))
+    return false;
+  if (j.contains("height") &&
+      !(g.height = Integer(j["height"], "/image/height", &o.height, 1, kMaxSize)))
+    return false;
+  if (j.contains("spp") &&
+      !(g.samplesPerPixel = Integer(j["spp"], "/image/spp", &o.samplesPerPixel, 1, 65536)))
+    return false;
+  if (j.contains("filter")) {
+    if (!String(j["filter"], "/image/filter", &o.filter)) return false;
+    if (!Contains(kFilterNames, o.filter))
+      return Fail("/image/filter", "unknown filter \"" + o.filter + "\" (expected one of " +
+                                       JoinNames(kFilterNames) + ")");
+    g.filter = true;
+  }
+  if (j.contains("filter_width") &&
+      !(g.filterWidth =
+            Number(j["filter_width"], "/image/filter_width", &o.filterWidth, 0.0, false, 64.0)))
+    return false;
+  if (j.contains("seed")) {
+    int64_t seed;
+    if (!Integer(j["seed"], "/image/seed", &seed, 0, UINT32_MAX)) return false;
+    o.seed = uint32_t(seed);
+    g.seed = true;
+  }
+  if (j.contains("output")) {
+    if (!String(j["output"], "/image/output", &s->output)) return false;
+    if (s->output.empty()) return Fail("/image/output", "expected a non-empty path");
+    g.output = true;
+  }
+  return true;
+}
+
+bool Reader::ReadRender(const Json& j, SceneFile* s) {
+  if (!Keys(j, "/render", {"shading_rate", "tile_size", "threads"})) return false;
+  RenderOptions& o = s->options;
+  SceneFileGiven& g = s->given;
+  if (j.contains("shading_rate") &&
+      !(g.shadingRate =
+            Number(j["shading_rate"], "/render/shading_rate", &o.shadingRate, 0.0, true, 1024.0)))
+    return false;
+  if (j.contains("tile_size") &&
+      !(g.tileSize = Integer(j["tile_size"], "/render/tile_size", &o.tileSize, 1, 4096)))
+    return false;
+  if (j.contains("threads") &&
+      !(g.threads = Integer(j["threads"], "/render/threads", &o.threads, 0, 4096)))
+    return false;
+  return true;
+}
+
+bool Reader::ReadCamera(const Json& j, SceneFile* s) {
+  if (!Keys(j, "/camera", {"eye", "target", "up", "fov", "projection", "ortho_height"}))
+    return false;
+  CameraDesc& c = s->scene.camera;
+  SceneFileGiven& g = s->given;
+  if (j.contains("eye") && !(g.eye = Vec3(j["eye"], "/camera/eye", &c.eye))) return false;
+  if (j.contains("target") && !(g.target = Vec3(j["target"], "/camera/target", &c.target)))
+    return false;
+  if (j.contains("up") && !(g.up = NonZero(j["up"], "/camera/up", &c.up))) return false;
+  if (j.contains("fov")) {
+    if (!Number(j["fov"], "/camera/fov", &c.fovDegrees)) return false;
+    if (!(c.fovDegrees > 0.0 && c.fovDegrees < 180.0))
+      return Fail("/camera/fov", "expected degrees in (0, 180), got " + Fmt(c.fovDegrees));
+    g.fov = true;
+  }
+  if (j.contains("projection")) {
+    std::string p;
+    if (!String(j["projection"], "/camera/projection", &p)) return false;
+    if (p == "perspective")
+      c.projection = Projection::Perspective;
+    else if (p == "orthographic")
+      c.projection = Projection::Orthographic;
+    else
+      return Fail("/camera/projection", "expected \"perspective\" or \"orthographic\"");
+    g.projection = true;
+  }
+  if (j.contains("ortho_height") &&
+      !(g.orthoHeight =
+            Number(j["ortho_height"], "/camera/ortho_height", &c.orthoHeight, 0.0, true)))
+    return false;
+  // The look-at frame must exist: eye ≠ target, up not along the view direction.
+  const std::string where = g.target ? "/camera/target" : "/camera/eye";
+  const glm::dvec3 view = c.target - c.eye;
+  if (IsZero(view)) return Fail(where, "the camera's eye and target coincide");
+  const double sine = glm::length(glm::cross(glm::normalize(view), glm::normalize(c.up)));
+  if (sine < 1e-9)  // |sin| below 1e-9: the frame's x axis would be pure rounding
+    return Fail(g.up ? "/camera/up" : where, "up is parallel to the view direction");
+  return true;
+}
+
+bool Reader::ReadLight(const Json& j, const std::string& path, Light* l) {
+  if (!j.is_object()) return Fail(path, "expected an object");
+  if (!j.contains("type"))
+    return Fail(path + "/type", "missing (expected \"point\", \"directional\" or \"spot\")");
+  std::string type;
+  if (!String(j["type"], path + "/type", &type)) return false;
+  *l = Light{};
+  if (type == "point") {
+    l->type = LightType::Point;
+    if (!Keys(j, path, {"type", "position", "intensity", "attenuation"})) return false;
+  } else if (type == "directional") {
+    l->type = LightType::Directional;
+    if (!Keys(j, path, {"type", "direction", "intensity"})) return false;
+  } else if (type == "spot") {
+    l->type = LightType::Spot;
+    if (!Keys(j, path,
+              {"type", "position", "direction", "intensity", "attenuation", "cone_angle",
+               "cone_delta", "exponent"}))
+      return false;
+  } else {
+    return Fail(path + "/type",
+                "expected \"point\", \"directional\" or \"spot\", got \"" + type + "\"");
+  }
+  if (l->type != LightType::Directional) {
+    if (!j.contains("position")) return Fail(path + "/position", "missing (expected [x,y,z])");
+    if (!Vec3(j["position"], path + "/position", &l->position)) return false;
+  }
+  if (l->type != LightType::Point) {
+    if (!j.contains("direction")) return Fail(path + "/direction", "missing (expected [x,y,z])");
+    if (!Vec3(j["direction"], path + "/direction", &l->direction)) return false;
+  }
+  if (j.contains("intensity") && !Vec3(j["intensity"], path + "/intensity", &l->intensity))
+    return false;
+  if (j.contains("attenuation") && !Vec3(j["attenuation"], path + "/attenuation", &l->attenuation))
+    return false;
+  if (j.contains("cone_angle") && !Number(j["cone_angle"], path + "/cone_angle", &l->coneAngle))
+    return false;
+  if (j.contains("cone_delta")) {
+    if (!Number(j["cone_delta"], path + "/cone_delta", &l->coneDelta)) return false;
+  } else {
+    l->coneDelta = std::min(l->coneDelta, l->coneAngle);  // the default band fits any cone
+  }
+  if (j.contains("exponent") && !Number(j["exponent"], path + "/exponent", &l->exponent))
+    return false;
+  if (std::optional<FieldError> e = CheckLight(*l)) return Fail(path + "/" + e->key, e->message);
+  return true;
+}
+
+bool Reader::ReadMaterial(const Json& j, const std::string& path, Material* m) {
+  if (!Keys(j, path, {"preset", "color", "ka", "kd", "ks", "n", "specular", "specular_color"}))
+    return false;
+  const std::string name = m->name;
+  if (j.contains("preset")) {
+    std::string preset;
+    if (!String(j["preset"], path + "/preset", &preset)) return false;
+    std::optional<Material> base = FindMaterialPreset(preset);
+    if (!base)
+      return Fail(path + "/preset", "unknown preset \"" + preset + "\" (expected one of " +
+                                        JoinNames(MaterialPresetNames()) + ")");
+    *m = *base;
+    m->name = name;
+  }
+  if (j.contains("color") && !Colour(j["color"], path + "/color", &m->color)) return false;
+  if (j.contains("ka") && !Number(j["ka"], path + "/ka", &m->ka, 0.0, false)) return false;
+  if (j.contains("kd") && !Number(j["kd"], path + "/kd", &m->kd, 0.0, false)) return false;
+  if (j.contains("ks") && !Number(j["ks"], path + "/ks", &m->ks, 0.0, false)) return false;
+  if (j.contains("n") && !Number(j["n"], path + "/n", &m->n, 0.0, false)) return false;
+  if (j.contains("specular")) {
+    std::string spec;
+    if (!String(j["specular"], path + "/specular", &spec)) return false;
+    if (spec == "phong")
+      m->specular = SpecularModel::Phong;
+    else if (spec == "blinn")
+      m->specular = SpecularModel::Blinn;
+    else
+      return Fail(path + "/specular", "expected \"phong\" or \"blinn\", got \"" + spec + "\"");
+  }
+  if (j.contains("specular_color") &&
+      !Colour(j["specular_color"], path + "/specular_color", &m->specularColor))
+    return false;
+  return true;
+}
+
+bool Reader::ReadObject(const Json& j, const std::string& path, ObjectDesc* o) {
+  if (!Keys(j, path,
+            {"model", "material", "translate", "rotate", "scale", "flip_normals", "scheme"}))
+    return false;
+  if (!j.contains("model"))
+    return Fail(path + "/model", "missing (expected a file path or \"builtin:NAME\")");
+  if (!String(j["model"], path + "/model", &o->model)) return false;
+  if (o->model.empty() || o->model == "builtin:")
+    return Fail(path + "/model", "expected a file path or \"builtin:NAME\"");
+  if (!o->model.starts_with("builtin:") && !baseDir_.empty()) {
+    const std::filesystem::path p(o->model);
+    if (p.is_relative())
+      o->model = (std::filesystem::path(baseDir_) / p).lexically_normal().string();
+  }
+  if (j.contains("material")) {
+    if (!String(j["material"], path + "/material", &o->materialName)) return false;
+    o->hasMaterial = true;
+  }
+  if (j.contains("translate") && !Vec3(j["translate"], path + "/translate", &o->translate))
+    return false;
+  if (j.contains("rotate")) {
+    const Json& r = j["rotate"];
+    if (!r.is_array() || r.size() != 4 ||
+        !std::all_of(r.begin(), r.end(), [](const Json& x) { return x.is_number(); }))
+      return Fail(path + "/rotate", "expected an array of 4 numbers [degrees, ax, ay, az]");
+    o->rotate =
+        glm::dvec4(r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>());
+    if (IsZero(glm::dvec3(o->rotate.y, o->rotate.z, o->rotate.w)))
+      return Fail(path + "/rotate", "the rotation axis (ax, ay, az) must be non-zero");
+  }
+  if (j.contains("scale")) {
+    const Json& sc = j["scale"];
+    if (sc.is_number()) {
+      o->scale = glm::dvec3(sc.get<double>());
+    } else if (sc.is_array() && sc.size() == 3) {
+      if (!Vec3(sc, path + "/scale", &o->scale)) return false;
+    } else {
+      return Fail(path + "/scale", "expected a number or an array of 3 numbers");
+    }
+    if (o->scale.x == 0.0 || o->scale.y == 0.0 || o->scale.z == 0.0)
+      return Fail(path + "/scale", "expected non-zero scale factors");
+  }
+  if (j.contains("flip_normals") &&
+      !Bool(j["flip_normals"], path + "/flip_normals", &o->flipNormals))
+    return false;
+  if (j.contains("scheme")) {
+    if (!String(j["scheme"], path + "/scheme", &o->scheme)) return false;
+    if (!Contains(kSchemes, o->scheme))
+      return Fail(path + "/scheme",
+                  "expected one of " + JoinNames(kSchemes) + ", got \"" + o->scheme + "\"");
+  }
+  // worldFromObject = T·R·S: scale first, then rotate about the object's origin, then move.
+  const glm::dvec3 axis = glm::normalize(glm::dvec3(o->rotate.y, o->rotate.z, o->rotate.w));
+  o->worldFromObject = glm::translate(glm::dmat4(1.0), o->translate) *
+                       glm::rotate(glm::dmat4(1.0), glm::radians(o->rotate.x), axis) *
+                       glm::scale(glm::dmat4(1.0), o->scale);
+  return true;
+}
+
+bool Reader::ReadDocument(const Json& root, SceneFile* s) {
+  if (!Keys(root, "",
+            {"image", "render", "camera", "ambient", "lights", "materials", "objects", "mode"}))
+    return false;
+  // Fixed order, whatever the file's: materials before the objects that name them.
+  if (root.contains("image") && !ReadImage(root["image"], s)) return false;
+  if (root.contains("render") && !ReadRender(root["render"], s)) return false;
+  if (root.contains("camera") && !ReadCamera(root["camera"], s)) return false;
+  if (root.contains("ambient")) {
+    if (!Colour(root["ambient"], "/ambient", &s->scene.ambient)) return false;
+    s->given.ambient = true;
+  }
+  if (root.contains("lights")) {
+    const Json& lights = root["lights"];
+    if (!lights.is_array()) return Fail("/lights", "expected an array of lights");
+    for (size_t i = 0; i < lights.size(); ++i) {
+      Light l;
+      if (!ReadLight(lights[i], "/lights/" + std::to_string(i), &l)) return false;
+      s->scene.lights.push_back(l);
+    }
+    s->given.lights = true;
+  }
+  // materials[0] is plastic; the file's own "plastic" replaces it.
+  std::map<std::string, int, std::less<>> index{{"plastic", 0}};
+  s->scene.materials = {*FindMaterialPreset("plastic")};
+  if (root.contains("materials")) {
+    const Json& mats = root["materials"];
+    if (!mats.is_object()) return Fail("/materials", "expected an object {name: material}");
+    for (const auto& [name, value] : mats.items()) {
+      const std::string path = "/materials/" + PointerToken(name);
+      if (name.empty()) return Fail(path, "a material needs a non-empty name");
+      Material m;
+      m.name = name;
+      if (!ReadMaterial(value, path, &m)) return false;
+      if (name == "plastic") {
+        s->scene.materials[0] = m;
+      } else {
+        index[name] = int(s->scene.materials.size());
+        s->scene.materials.push_back(m);
+      }
+    }
+  }
+  if (root.contains("objects")) {
+    const Json& objs = root["objects"];
+    if (!objs.is_array()) return Fail("/objects", "expected an array of objects");
+    for (size_t i = 0; i < objs.size(); ++i) {
+      const std::string path = "/objects/" + std::to_string(i);
+      ObjectDesc o;
+      if (!ReadObject(objs[i], path, &o)) return false;
+      auto it = index.find(o.materialName);
+      if (it == index.end()) {
+        std::optional<Material> preset = FindMaterialPreset(o.materialName);
+        if (!preset)
+          return Fail(path + "/material", "unknown material \"" + o.materialName +
+                                              "\" (not in /materials and not a preset)");
+        it = index.emplace(o.materialName, int(s->scene.materials.size())).first;
+        s->scene.materials.push_back(*preset);
+      }
+      o.material = it->second;
+      s->objects.push_back(std::move(o));
+    }
+  }
+  if (root.contains("mode")) {
+    std::string mode;
+    if (!String(root["mode"], "/mode", &mode)) return false;
+    std::optional<RenderMode> m = ParseRenderMode(mode);
+    if (!m)
+      return Fail("/mode",
+                  "unknown mode \"" + mode + "\" (expected one of " + JoinNames(kModeNames) + ")");
+    s->options.mode = *m;
+    s->given.mode = true;
+  }
+  return true;
+}
+
+// --- shorthand helpers -------------------------------------------------------------------------
+
+std::vector<std::string_view> Split(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t end = text.find(sep, start);
+    parts.push_back(text.substr(start, end - start));
+    if (end == std::string_view::npos) return parts;
+    start = end + 1;
+  }
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  return s;
+}
+
+// One finite number, the whole of `text` (spaces around it allowed).
+bool ParseNumber(std::string_view text, double* out) {
+  text = Trim(text);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, *out);
+  return ec == std::errc() && ptr == end && !text.empty() && std::isfinite(*out);
+}
+
+bool ParseFloat(std::string_view text, float* out) {
+  double d = 0.0;
+  if (!ParseNumber(text, &d) || !std::isfinite(float(d))) return false;
+  *out = float(d);
+  return true;
+}
+
+}  // namespace
+
+std::optional<SceneFile> ReadSceneText(std::string_view text, const std::string& displayName,
+                                       const std::string& baseDir, std::string* error) {
+  Json root;
+  try {
+    root = Json::parse(text.begin(), text.end());
+  } catch (const Json::parse_error& e) {
+    // e.byte counts the characters read, the offending one included: convert to line:column.
+    const size_t pos = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    const size_t line = 1 + std::count(text.begin(), text.begin() + pos, '\n');
+    const size_t lineStart = text.rfind('\n', pos == 0 ? std::string_view::npos : pos - 1);
+    const size_t column = pos - (lineStart == std::string_view::npos ? 0 : lineStart + 1) + 1;
+    // Keep nlohmann's description, drop its "[json.exception...] parse error at ...: " prefix.
+    std::string what = e.what();
+    const size_t colon = what.find(": ", what.find("parse error"));
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    if (error)
+      *error =
+          displayName + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + what;
+    return std::nullopt;
+  }
+  SceneFile scene;
+  Reader reader(displayName, baseDir);
+  if (!reader.ReadDocument(root, &scene)) {
+    if (error) *error = reader.Error();
+    return std::nullopt;
+  }
+  return scene;
+}
+
+std::optional<SceneFile> ReadSceneFile(const std::string& path, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (error) *error = path + ": cannot open the scene file";
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    if (error) *error = path + ": cannot read the scene file";
+    return std::nullopt;
+  }
+  const std::string baseDir = std::filesystem::path(path).parent_path().string();
+  return ReadSceneText(text.str(), path, baseDir, error);
+}
+
+bool ParseVec3(std::string_view text, glm::dvec3* out, std::string* error) {
+  const std::vector<std::string_view> parts = Split(text, ',');
+  glm::dvec3 v;
+  if (parts.size() != 3 || !ParseNumber(parts[0], &v.x) || !ParseNumber(parts[1], &v.y) ||
+      !ParseNumber(parts[2], &v.z)) {
+    if (error) *error = "\"" + std::string(text) + "\": expected 3 numbers X,Y,Z";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool ParseVec3(std::string_view text, glm::vec3* out, std::string* error) {
+  glm::dvec3 d;
+  if (!ParseVec3(text, &d, error)) return false;
+  const glm::vec3 f(d);
+  if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z)) {
+    if (error) *error = "\"" + std::string(text) + "\": numbers out of range";
+    return false;
+  }
+  *out = f;
+  return true;
+}
+
+bool ParseLight(std::string_view text, Light* light, std::string* error) {
+  const std::vector<std::string_view> f = Split(text, ':');
+  const std::string quoted = "\"" + std::string(text) + "\"";
+  auto fail = [&](const std::string& what) {
+    if (error) *error = quoted + ": " + what;
+    return false;
+  };
+  Light l;
+  std::string usage;
+  size_t minFields = 2, maxFields = 3;
+  if (f[0] == "point") {
+    l.type = LightType::Point;
+    usage = "point:X,Y,Z[:R,G,B]";
+  } else if (f[0] == "dir" || f[0] == "directional") {
+    l.type = LightType::Directional;
+    usage = "dir:DX,DY,DZ[:R,G,B]";
+  } else if (f[0] == "spot") {
+    l.type = LightType::Spot;
+    usage = "spot:X,Y,Z:DX,DY,DZ[:R,G,B[:cone[:delta[:exp]]]]";
+    minFields = 3;
+    maxFields = 7;
+  } else {
+    return fail("expected point:..., dir:... or spot:...");
+  }
+  if (f.size() < minFields || f.size() > maxFields) return fail("expected " + usage);
+  size_t k = 1;
+  std::string ignored;
+  if (l.type == LightType::Directional) {
+    if (!ParseVec3(f[k++], &l.direction, &ignored)) return fail("expected " + usage);
+  } else {
+    if (!ParseVec3(f[k++], &l.position, &ignored)) return fail("expected " + usage);
+    if (l.type == LightType::Spot && !ParseVec3(f[k++], &l.direction, &ignored))
+      return fail("expected " + usage);
+  }
+  if (k < f.size() && !ParseVec3(f[k++], &l.intensity, &ignored)) return fail("expected " + usage);
+  bool deltaGiven = false;
+  if (k < f.size() && !ParseFloat(f[k++], &l.coneAngle)) return fail("expected " + usage);
+  if (k < f.size()) {
+    if (!ParseFloat(f[k++], &l.coneDelta)) return fail("expected " + usage);
+    deltaGiven = true;
+  }
+  if (k < f.size() && !ParseFloat(f[k++], &l.exponent)) return fail("expected " + usage);
+  if (!deltaGiven) l.coneDelta = std::min(l.coneDelta, l.coneAngle);
+  if (std::optional<FieldError> e = CheckLight(l)) return fail(e->key + ": " + e->message);
+  *light = l;
+  return true;
+}
+
+bool ParseMaterial(std::string_view text, Material* material, std::string* error) {
+  if (std::optional<Material> preset = FindMaterialPreset(text)) {
+    *material = *preset;
+    return true;
+  }
+  const std::vector<std::string_view> parts = Split(text, ',');
+  Material m;
+  if (parts.size() == 4 && ParseFloat(parts[0], &m.ka) && ParseFloat(parts[1], &m.kd) &&
+      ParseFloat(parts[2], &m.ks) && ParseFloat(parts[3], &m.n)) {
+    if (m.ka < 0.0f || m.kd < 0.0f || m.ks < 0.0f || m.n < 0.0f) {
+      if (error) *error = "\"" + std::string(text) + "\": ka, kd, ks and n must be ≥ 0";
+      return false;
+    }
+    m.name = std::string(text);
+    *material = m;
+    return true;
+  }
+  if (error)
+    *error = "\"" + std::string(text) + "\": expected a material preset (" +
+             JoinNames(MaterialPresetNames()) + ") or ka,kd,ks,n";
+  return false;
+}
+
+std::optional<RenderMode> ParseRenderMode(std::string_view name) {
+  for (size_t i = 0; i < kModeNames.size(); ++i) {
+    if (kModeNames[i] == name) return kModes[i];
+  }
+  return std::nullopt;
+}
+
+std::span<const std::string_view> RenderModeNames() {
+  return kModeNames;
+}
+
+std::string_view RenderModeName(RenderMode mode) {
+  for (size_t i = 0; i < kModes.size(); ++i) {
+    if (kModes[i] == mode) return kModeNames[i];
+  }
+  return "unknown";
+}
+
+std::span<const std::string_view> FilterNames() {
+  return kFilterNames;
+}
+
+}  // namespace patchlight
