@@ -315,13 +315,15 @@ bool Reader::ReadCamera(const Json& j, SceneFile* s) {
       !(g.orthoHeight =
             Number(j["ortho_height"], "/camera/ortho_height", &c.orthoHeight, 0.0, true)))
     return false;
-  // The look-at frame must exist: eye ≠ target, up not along the view direction.
-  const std::string where = g.target ? "/camera/target" : "/camera/eye";
+  // The look-at frame must exist: eye ≠ target, up not along the view direction. Only checked
+  // when the file places both eye and target; otherwise the caller frames the camera (from the
+  // scene's bounds) and the defaults here are not the final values.
+  if (!g.eye || !g.target) return true;
   const glm::dvec3 view = c.target - c.eye;
-  if (IsZero(view)) return Fail(where, "the camera's eye and target coincide");
+  if (IsZero(view)) return Fail("/camera/target", "the camera's eye and target coincide");
   const double sine = glm::length(glm::cross(glm::normalize(view), glm::normalize(c.up)));
   if (sine < 1e-9)  // |sin| below 1e-9: the frame's x axis would be pure rounding
-    return Fail(g.up ? "/camera/up" : where, "up is parallel to the view direction");
+    return Fail(g.up ? "/camera/up" : "/camera/target", "up is parallel to the view direction");
   return true;
 }
 

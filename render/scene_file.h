@@ -16,7 +16,9 @@
 //              kept as written: relative to the working directory, like -o)
 //   render:    shading_rate (> 0 pixels), tile_size (≥ 1), threads (≥ 0, 0 = all cores)
 //   camera:    eye, target, up ([x,y,z]), fov (0 < fov < 180), projection
-//              ("perspective" | "orthographic"), ortho_height (> 0)
+//              ("perspective" | "orthographic"), ortho_height (> 0); eye ≠ target and up not
+//              along the view are checked when both eye and target are given (otherwise the
+//              caller is expected to frame the camera, see SceneFileGiven)
 //   ambient:   [r,g,b] ≥ 0
 //   lights:    [{type: point|directional|spot, position, direction (non-zero), intensity
 //              ([r,g,b] ≥ 0), attenuation ([a,b,c], a + b·q + c·q² > 0 for all q ≥ 0),

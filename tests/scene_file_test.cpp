@@ -186,6 +186,14 @@ TEST(SceneFile, EmptySceneKeepsDefaultsAndGivesNothing) {
     EXPECT_FALSE(flag);
 }
 
+TEST(SceneFile, LookAtFrameIsCheckedOnlyWhenPlaced) {
+  // Only a target (equal to the default eye) or only an eye: the caller frames the rest, so the
+  // defaults are not judged.
+  std::string error;
+  EXPECT_TRUE(Read(R"({"camera": {"target": [0, -10, 5]}})", &error)) << error;
+  EXPECT_TRUE(Read(R"({"camera": {"eye": [0, 0, 0]}})", &error)) << error;
+}
+
 TEST(SceneFile, EmptyLightsArrayIsGiven) {
   // "lights": [] means "deliberately unlit", distinct from no key (the caller's default light).
   std::string error;
@@ -277,8 +285,10 @@ TEST(SceneFile, ErrorsNameTheJsonPath) {
        "scene.json: /camera/ortho_height: expected a number > 0, got -1"},
       {R"({"camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}})",
        "scene.json: /camera/target: the camera's eye and target coincide"},
-      {R"({"camera": {"eye": [0, 0, 5], "up": [0, 0, 2]}})",
+      {R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 1], "up": [0, 0, 2]}})",
        "scene.json: /camera/up: up is parallel to the view direction"},
+      {R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 1]}})",
+       "scene.json: /camera/target: up is parallel to the view direction"},
       {R"({"camera": {"up": [0, 0, 0]}})", "scene.json: /camera/up: expected a non-zero vector"},
       {R"({"ambient": [0.1, -0.1, 0.1]})",
        "scene.json: /ambient: expected 3 numbers ≥ 0 (linear RGB)"},
