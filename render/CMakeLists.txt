@@ -7,6 +7,7 @@ target_sources(render PRIVATE
   dicer.cpp
   rasterizer.cpp
   film.cpp
+  sample_shading.cpp
   renderer.cpp
   image_io.cpp
 )

@@ -45,6 +45,11 @@ struct Scene {
   std::vector<Light> lights;
   glm::vec3 ambient{1.0f};  ///< Ia
   CameraDesc camera;
+  /// Render ignores `camera` and frames the whole scene with FrameBounds (render/camera.h).
+  bool autoCamera = false;
+  /// With `lights` empty, Render uses DefaultLights (render/camera.h), relative to the camera
+  /// and the scene's bounds; set false for a deliberately dark (ambient-only) scene.
+  bool autoLights = true;
 };
 
 /// What a render shows (issue 3 adds the lecture notes' modes one by one).
@@ -65,13 +70,13 @@ struct RenderOptions {
   RenderMode mode = RenderMode::Phong;
   int width = 1920;
   int height = 1080;
-  int samplesPerPixel = 16;  ///< rounded to a square number of strata
-  uint32_t seed = 0;         ///< seeds the sample jitter: same seed, same image
+  int samplesPerPixel = 16;         ///< rounded to a square number of strata
+  uint32_t seed = 0;                ///< seeds the sample jitter: same seed, same image
   std::string filter = "gaussian";  ///< an OpenImageIO Filter2D name
-  float filterWidth = 0.0f;  ///< pixels; 0 means the filter's recommended width
-  double shadingRate = 1.0;  ///< target micropolygon edge length, pixels
-  int tileSize = 32;         ///< pixels per tile edge
-  int threads = 0;           ///< 0: all cores
+  float filterWidth = 0.0f;         ///< pixels; 0 means the filter's recommended width
+  double shadingRate = 1.0;         ///< target micropolygon edge length, pixels
+  int tileSize = 32;                ///< pixels per tile edge
+  int threads = 0;                  ///< 0: all cores
 };
 
 /// A linear float RGBA image, premultiplied by alpha (alpha = coverage), rows top to bottom.

@@ -1,0 +1,189 @@
+// Dicing: screen-space rates per edge, the stitched parameter-space grid, projection.
+#include "render/dicer.h"
+
+#include "surfaces/tessellation.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace patchlight {
+namespace {
+
+// Segments per boundary curve when measuring its projected length. Parameters j/8 are exact
+// and symmetric (1 − j/8 is again exact), so a neighbour walking the edge the other way
+// evaluates the very same parameters.
+constexpr int kEdgeSegments = 8;
+constexpr uint32_t kChunkTriangles = 32;
+
+glm::dvec3 ToWorld(const glm::dmat4& m, const glm::dvec3& p) {
+  return glm::dvec3(m * glm::dvec4(p, 1.0));
+}
+
+// Parameter of point j on edge e (tessellation.h order), as the patch sees it.
+glm::dvec2 EdgeParam(PatchDomain domain, int e, int j) {
+  const double s = double(j) / kEdgeSegments, r = double(kEdgeSegments - j) / kEdgeSegments;
+  if (domain == PatchDomain::Quad) {
+    switch (e) {
+      case 0:
+        return {s, 0.0};
+      case 1:
+        return {1.0, s};
+      case 2:
+        return {r, 1.0};
+      default:
+        return {0.0, r};
+    }
+  }
+  switch (e) {
+    case 0:
+      return {s, 0.0};
+    case 1:
+      return {r, s};
+    default:
+      return {0.0, r};
+  }
+}
+
+}  // namespace
+
+int EdgeRate(std::span<const glm::dvec3> raster, const DiceOptions& options) {
+  const size_t n = raster.size();
+  if (n < 2) return 1;
+  for (const glm::dvec3& p : raster)
+    if (!(p.z > options.nearDepth)) return options.maxRate;
+  // Length of the polyline, summed as pairs (segment i, segment n−2−i) so that the sum is
+  // bit-identical when the polyline is reversed.
+  const size_t segs = n - 1;
+  double length = 0.0;
+  for (size_t i = 0; i < (segs + 1) / 2; ++i) {
+    const size_t k = segs - 1 - i;
+    const double a = glm::length(glm::dvec2(raster[i + 1]) - glm::dvec2(raster[i]));
+    if (k == i) {
+      length += a;
+    } else {
+      const double b = glm::length(glm::dvec2(raster[k + 1]) - glm::dvec2(raster[k]));
+      length += std::min(a, b) + std::max(a, b);
+    }
+  }
+  const double rate = std::ceil(length / std::max(options.shadingRate, 1e-6));
+  if (!(rate >= 1.0)) return 1;  // collapsed edge (length 0), or NaN from a broken evaluator
+  return int(std::min(rate, double(options.maxRate)));
+}
+
+void ChooseRates(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
+                 const Camera& camera, const DiceOptions& options, std::array<int, 4>* edgeRates,
+                 std::array<int, 2>* innerRates) {
+  const PatchDomain domain = surface.Domain(patch);
+  const int numEdges = domain == PatchDomain::Quad ? 4 : 3;
+  constexpr int kPts = kEdgeSegments + 1;
+  // Boundary curves, then (quads) the mid isolines v = ½ and u = ½ for the inner rates.
+  const int numCurves = numEdges + (domain == PatchDomain::Quad ? 2 : 0);
+  std::array<glm::dvec2, 6 * kPts> uv;
+  for (int e = 0; e < numEdges; ++e)
+    for (int j = 0; j < kPts; ++j) uv[e * kPts + j] = EdgeParam(domain, e, j);
+  if (domain == PatchDomain::Quad) {
+    for (int j = 0; j < kPts; ++j) {
+      const double s = double(j) / kEdgeSegments;
+      uv[4 * kPts + j] = {s, 0.5};
+      uv[5 * kPts + j] = {0.5, s};
+    }
+  }
+  std::array<SurfaceSample, 6 * kPts> samples;
+  const size_t count = size_t(numCurves) * kPts;
+  surface.Evaluate(patch, std::span<const glm::dvec2>(uv.data(), count),
+                   std::span<SurfaceSample>(samples.data(), count));
+  std::array<glm::dvec3, 6 * kPts> raster;
+  for (size_t k = 0; k < count; ++k)
+    raster[k] = camera.RasterFromWorld(ToWorld(worldFromObject, samples[k].P));
+  std::array<int, 6> rates{};
+  for (int c = 0; c < numCurves; ++c)
+    rates[c] = EdgeRate(std::span<const glm::dvec3>(&raster[c * kPts], kPts), options);
+  *edgeRates = {rates[0], rates[1], rates[2], numEdges == 4 ? rates[3] : 0};
+  if (domain == PatchDomain::Quad) {
+    *innerRates = {std::max({rates[0], rates[2], rates[4]}),
+                   std::max({rates[1], rates[3], rates[5]})};
+  } else {
+    const int n = std::max({rates[0], rates[1], rates[2]});
+    *innerRates = {n, n};
+  }
+}
+
+bool CullPatch(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
+               const Camera& camera, const DiceOptions& options) {
+  const Bounds3 b = surface.PatchBounds(patch);
+  if (b.Empty()) return true;
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  int inFront = 0;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
+                       (k & 4) ? b.max.z : b.min.z);
+    const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, q));
+    if (r.z > options.nearDepth) {
+      ++inFront;
+      x0 = std::min(x0, r.x), x1 = std::max(x1, r.x);
+      y0 = std::min(y0, r.y), y1 = std::max(y1, r.y);
+    }
+  }
+  if (inFront == 0) return true;
+  if (inFront < 8) return false;  // straddles the eye plane: x, y bounds mean nothing
+  const double m = options.margin;
+  return x1 < -m || y1 < -m || x0 > camera.Width() + m || y0 > camera.Height() + m;
+}
+
+bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4& worldFromObject,
+               const Camera& camera, const DiceOptions& options, DicedPatch* out) {
+  *out = DicedPatch{};
+  out->object = object;
+  out->patch = patch;
+  if (CullPatch(surface, patch, worldFromObject, camera, options)) return false;
+  ChooseRates(surface, patch, worldFromObject, camera, options, &out->edgeRates, &out->innerRates);
+  const PatchDomain domain = surface.Domain(patch);
+  Tessellation tess = TessellateDomain(domain, out->edgeRates, out->innerRates);
+
+  // One batched evaluation for the whole grid, then projection.
+  std::vector<SurfaceSample> samples(tess.uv.size());
+  surface.Evaluate(patch, tess.uv, samples);
+  out->vertices.resize(tess.uv.size());
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, samples[k].P));
+    DicedVertex& v = out->vertices[k];
+    const bool front = r.z > options.nearDepth && std::isfinite(r.x) && std::isfinite(r.y);
+    v.x = front ? float(r.x) : 0.0f;
+    v.y = front ? float(r.y) : 0.0f;
+    v.z = front ? float(r.z) : -1.0f;
+    v.u = float(tess.uv[k].x);
+    v.v = float(tess.uv[k].y);
+    if (front) {
+      x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
+      y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    }
+  }
+  out->x0 = x0, out->y0 = y0, out->x1 = x1, out->y1 = y1;
+  out->triangles = std::move(tess.triangles);
+
+  // Chunks of consecutive triangles (the tessellation emits them row by row, so a chunk is a
+  // compact strip) with raster bounds over their in-front vertices.
+  const uint32_t numTris = uint32_t(out->triangles.size());
+  for (uint32_t first = 0; first < numTris; first += kChunkTriangles) {
+    MicropolygonChunk c;
+    c.first = first;
+    c.count = std::min(kChunkTriangles, numTris - first);
+    c.x0 = c.y0 = 1e30f;
+    c.x1 = c.y1 = -1e30f;
+    for (uint32_t t = first; t < first + c.count; ++t) {
+      for (uint32_t idx : out->triangles[t]) {
+        const DicedVertex& v = out->vertices[idx];
+        if (v.z <= 0.0f) continue;
+        c.x0 = std::min(c.x0, v.x), c.x1 = std::max(c.x1, v.x);
+        c.y0 = std::min(c.y0, v.y), c.y1 = std::max(c.y1, v.y);
+      }
+    }
+    if (c.x0 <= c.x1) out->chunks.push_back(c);
+  }
+  return true;
+}
+
+}  // namespace patchlight

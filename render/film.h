@@ -1,0 +1,49 @@
+// patchlight — render: the film. A reconstruction filter (an OpenImageIO Filter2D, tabulated
+// once per render so the per-sample loop makes no virtual calls) turns a tile's samples into
+// its pixels: pixel = Σ w·c / Σ w over the samples within the filter radius of its centre,
+// premultiplied, alpha = Σ w·coverage / Σ w (the weights are normalized by their sum here;
+// OpenImageIO's are not).
+#pragma once
+
+#include "render/rasterizer.h"
+#include "render/scene.h"
+
+#include <glm/vec3.hpp>
+
+#include <string>
+#include <vector>
+
+namespace patchlight {
+
+/// A filter tabulated over [−radius, radius]², read-only once built (shareable by threads).
+class FilterTable {
+ public:
+  /// Builds the table of OpenImageIO filter `name` of width `width` pixels (≤ 0: the filter's
+  /// recommended width). False with a one-line message for an unknown name.
+  static bool Create(const std::string& name, float width, FilterTable* out, std::string* error);
+
+  float Radius() const { return radius_; }
+  /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
+  int Margin() const { return margin_; }
+  /// The (unnormalized) weight at offset (dx, dy) pixels from a pixel centre; 0 outside.
+  float Weight(float dx, float dy) const {
+    const float fx = (dx + radius_) * kCellsPerPixel, fy = (dy + radius_) * kCellsPerPixel;
+    if (!(fx >= 0.0f && fy >= 0.0f && fx < float(size_) && fy < float(size_))) return 0.0f;
+    return table_[size_t(int(fy)) * size_ + size_t(int(fx))];
+  }
+
+ private:
+  static constexpr int kCellsPerPixel = 32;
+  float radius_ = 0.5f;
+  int margin_ = 0;
+  int size_ = 0;  // cells per side
+  std::vector<float> table_;
+};
+
+/// Resolves image pixels [x0,x1)×[y0,y1) from `samples` (whose region must cover them plus
+/// the filter margin). `colour[k]` is sample k's un-premultiplied colour (ignored where
+/// samples.id[k] is kNoHit). Writes premultiplied RGBA into `image`.
+void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& colour,
+                   const FilterTable& filter, int x0, int y0, int x1, int y1, Image* image);
+
+}  // namespace patchlight

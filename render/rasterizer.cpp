@@ -1,0 +1,143 @@
+// Sampling rasterizer: stratified jittered samples, barycentric edge functions, depth test.
+#include "render/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace patchlight {
+namespace {
+
+// A 32-bit integer finalizer (the "lowbias32" mix: xor-shift / multiply rounds) — cheap and
+// well distributed, so neighbouring pixels and sample indices get unrelated jitter.
+inline uint32_t Mix(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+// Top 24 bits as a float in [0,1): exactly representable, never 1.
+inline float UnitFloat(uint32_t h) {
+  return float(h >> 8) * (1.0f / 16777216.0f);
+}
+
+// Barycentric slack, in units of the micropolygon: neighbouring patches evaluate their shared
+// boundary points separately, so the same point can differ by an ulp of its float raster
+// coordinate (≈6e-5 px at x ≈ 1000). Accepting samples up to 2e-4 outside closes such
+// slivers; a sample claimed twice is resolved by the depth test, and the silhouette grows by
+// at most 2e-4 of a micropolygon.
+constexpr float kInsideSlack = 2e-4f;
+
+}  // namespace
+
+glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed) {
+  uint32_t h = Mix(seed ^ 0x9e3779b9u);
+  h = Mix(h ^ uint32_t(px));
+  h = Mix(h ^ uint32_t(py));
+  h = Mix(h ^ uint32_t(s));
+  const float jx = UnitFloat(h), jy = UnitFloat(Mix(h ^ 0x85ebca6bu));
+  const float inv = 1.0f / float(strata);
+  const float ox = (float(s % strata) + jx) * inv, oy = (float(s / strata) + jy) * inv;
+  // (k + j)/n can round up to 1 in float; keep the sample inside its pixel.
+  constexpr float kBelowOne = 1.0f - std::numeric_limits<float>::epsilon() / 2;
+  return {std::min(ox, kBelowOne), std::min(oy, kBelowOne)};
+}
+
+void TileSamples::Reset(const SampleRegion& r, uint32_t seed) {
+  region = r;
+  const size_t n = r.NumSamples();
+  x.resize(n);
+  y.resize(n);
+  depth.assign(n, std::numeric_limits<float>::infinity());
+  id.assign(n, kNoHit);
+  u.resize(n);
+  v.resize(n);
+  const int spp = r.SamplesPerPixel();
+  size_t k = 0;
+  for (int j = 0; j < r.height; ++j) {
+    for (int i = 0; i < r.width; ++i) {
+      for (int s = 0; s < spp; ++s, ++k) {
+        const glm::vec2 o = SampleOffset(r.x0 + i, r.y0 + j, s, r.strata, seed);
+        x[k] = o.x;
+        y[k] = o.y;
+      }
+    }
+  }
+}
+
+int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, TileSamples& ts) {
+  const SampleRegion& r = ts.region;
+  const float fx0 = float(r.x0), fy0 = float(r.y0);
+  const float fx1 = float(r.x0 + r.width), fy1 = float(r.y0 + r.height);
+  const int spp = r.SamplesPerPixel();
+  int64_t touched = 0;
+  const float* const ox = ts.x.data();
+  const float* const oy = ts.y.data();
+  float* const sd = ts.depth.data();
+  uint32_t* const sid = ts.id.data();
+  float* const su = ts.u.data();
+  float* const sv = ts.v.data();
+
+  for (const MicropolygonChunk& c : patch.chunks) {
+    if (c.x1 < fx0 || c.y1 < fy0 || c.x0 >= fx1 || c.y0 >= fy1) continue;
+    for (uint32_t t = c.first; t < c.first + c.count; ++t) {
+      const auto& tri = patch.triangles[t];
+      const DicedVertex& A = patch.vertices[tri[0]];
+      const DicedVertex& B = patch.vertices[tri[1]];
+      const DicedVertex& C = patch.vertices[tri[2]];
+      if (!(A.z > nearDepth && B.z > nearDepth && C.z > nearDepth)) continue;
+      const float minX = std::min({A.x, B.x, C.x}), maxX = std::max({A.x, B.x, C.x});
+      const float minY = std::min({A.y, B.y, C.y}), maxY = std::max({A.y, B.y, C.y});
+      if (maxX < fx0 || maxY < fy0 || minX >= fx1 || minY >= fy1) continue;
+      // Pixel range, tile-local.
+      const int i0 = std::max(0, int(std::floor(minX)) - r.x0);
+      const int i1 = std::min(r.width - 1, int(std::floor(maxX)) - r.x0);
+      const int j0 = std::max(0, int(std::floor(minY)) - r.y0);
+      const int j1 = std::min(r.height - 1, int(std::floor(maxY)) - r.y0);
+      if (i0 > i1 || j0 > j1) continue;
+      // Everything is relative to vertex A, from differences of global floats, so a sample's
+      // result does not depend on which tile computes it (bit-identical for any tiling).
+      const float bx = B.x - A.x, by = B.y - A.y, cx = C.x - A.x, cy = C.y - A.y;
+      // Twice the signed area; either sign is fine (two-sided), zero means a collapsed
+      // micropolygon (e.g. at a pole) that covers nothing.
+      const float area2 = bx * cy - cx * by;
+      if (!(std::abs(area2) > 1e-12f)) continue;
+      ++touched;
+      const float inv = 1.0f / area2;
+      // Barycentrics: wB = area(A,P,C)/area, wC = area(A,B,P)/area, wA = 1 − wB − wC.
+      const float bA = cy * inv, bB = -cx * inv;
+      const float cA = -by * inv, cB = bx * inv;
+      const float dzB = B.z - A.z, dzC = C.z - A.z;
+      const float duB = B.u - A.u, duC = C.u - A.u;
+      const float dvB = B.v - A.v, dvC = C.v - A.v;
+      for (int j = j0; j <= j1; ++j) {
+        // Pixel origin minus A: exact (Sterbenz) for the nearby values that occur here.
+        const float pdy = float(r.y0 + j) - A.y;
+        size_t k = (size_t(j) * r.width + i0) * spp;
+        for (int i = i0; i <= i1; ++i) {
+          const float pdx = float(r.x0 + i) - A.x;
+          for (int s = 0; s < spp; ++s, ++k) {
+            const float dx = pdx + ox[k], dy = pdy + oy[k];
+            const float wB = bA * dx + bB * dy;
+            const float wC = cA * dx + cB * dy;
+            const float wA = 1.0f - wB - wC;
+            if (wA < -kInsideSlack || wB < -kInsideSlack || wC < -kInsideSlack) continue;
+            const float z = A.z + wB * dzB + wC * dzC;
+            if (!(z < sd[k])) continue;
+            sd[k] = z;
+            sid[k] = id;
+            // The slack lets (u,v) stray a hair outside the domain; Evaluate clamps it back.
+            su[k] = A.u + wB * duB + wC * duC;
+            sv[k] = A.v + wB * dvB + wC * dvC;
+          }
+        }
+      }
+    }
+  }
+  return touched;
+}
+
+}  // namespace patchlight

@@ -1,0 +1,52 @@
+// patchlight — render: the sampling rasterizer. A tile owns a rectangle of sample pixels (its
+// image pixels plus a margin of the filter radius); every pixel holds √N×√N stratified,
+// jittered samples whose positions depend only on (pixel x, pixel y, sample index, seed), so the
+// image does not depend on tiling or threads. Micropolygons are rasterized with a depth test
+// into a visibility buffer that keeps, per sample, which patch is visible there and at which
+// (u,v) (interpolated barycentrically from the micropolygon's vertices) and depth.
+//
+// Threading: a TileSamples is owned by one thread at a time; nothing here is shared.
+#pragma once
+
+#include "render/dicer.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace patchlight {
+
+/// "No surface here" in TileSamples::id.
+inline constexpr uint32_t kNoHit = UINT32_MAX;
+
+/// A rectangle of sample pixels in image pixel coordinates (may extend past the image).
+struct SampleRegion {
+  int x0 = 0, y0 = 0;         ///< top-left sample pixel
+  int width = 0, height = 0;  ///< in pixels
+  int strata = 1;             ///< √(samples per pixel)
+  int SamplesPerPixel() const { return strata * strata; }
+  size_t NumSamples() const { return size_t(width) * height * SamplesPerPixel(); }
+};
+
+/// Offset in [0,1)² of sample `s` of pixel (px, py): stratum (s mod strata, s div strata),
+/// jittered by a hash of (px, py, s, seed).
+glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed);
+
+/// The visibility buffer of one tile, structure of arrays. Sample k of pixel (px, py) lives at
+/// index ((py − y0)·width + (px − x0))·spp + k.
+struct TileSamples {
+  SampleRegion region;
+  std::vector<float> x, y;   ///< position relative to (region.x0, region.y0), pixels
+  std::vector<float> depth;  ///< nearest depth so far (+∞ when empty)
+  std::vector<uint32_t> id;  ///< caller's patch index (the tile's list), or kNoHit
+  std::vector<float> u, v;   ///< patch parameters of the visible point
+
+  /// Sizes the buffers for `region` (reusing capacity), places the samples, clears the hits.
+  void Reset(const SampleRegion& region, uint32_t seed);
+};
+
+/// Rasterizes the micropolygons of `patch` that overlap the tile into `samples`, tagging hits
+/// with `id`. Micropolygons with a vertex at depth ≤ nearDepth are skipped. Returns the number of
+/// micropolygons whose bounds overlapped the tile.
+int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, TileSamples& samples);
+
+}  // namespace patchlight

@@ -1,0 +1,276 @@
+// The pipeline: validate, frame, dice, bin, then tiles in parallel (rasterize, shade, filter).
+#include "render/renderer.h"
+
+#include "render/camera.h"
+#include "render/dicer.h"
+#include "render/film.h"
+#include "render/rasterizer.h"
+#include "render/sample_shading.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace patchlight {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+constexpr int kMaxImageSize = 1 << 16;
+
+bool Validate(const Scene& scene, const RenderOptions& o, std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (o.width < 1 || o.height < 1 || o.width > kMaxImageSize || o.height > kMaxImageSize)
+    return fail("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                ": expected 1..65536 pixels on each side");
+  if (o.samplesPerPixel < 1 || o.samplesPerPixel > 4096)
+    return fail("samples per pixel " + std::to_string(o.samplesPerPixel) + ": expected 1..4096");
+  if (!(o.shadingRate > 0.0) || !std::isfinite(o.shadingRate))
+    return fail("shading rate: expected a positive number of pixels");
+  if (o.tileSize < 1) return fail("tile size: expected at least 1 pixel");
+  if (o.threads < 0) return fail("threads: expected 0 (all cores) or more");
+  if (!std::isfinite(o.filterWidth) || o.filterWidth < 0.0f)
+    return fail("filter width: expected 0 (the filter's own) or a positive number of pixels");
+  if (scene.materials.empty()) return fail("scene has no materials");
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& obj = scene.objects[i];
+    if (!obj.surface) return fail("object " + std::to_string(i) + " has no surface");
+    if (obj.material < 0 || size_t(obj.material) >= scene.materials.size())
+      return fail("object " + std::to_string(i) + ": material index " +
+                  std::to_string(obj.material) + " out of range (" +
+                  std::to_string(scene.materials.size()) + " materials)");
+  }
+  return ShadingModeSupported(o.mode, error);
+}
+
+Bounds3 WorldBounds(const Scene& scene) {
+  Bounds3 world;
+  for (const SceneObject& obj : scene.objects) {
+    const Bounds3 b = obj.surface->Bounds();
+    if (b.Empty()) continue;
+    for (int k = 0; k < 8; ++k) {
+      const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
+                         (k & 4) ? b.max.z : b.min.z);
+      world.Extend(glm::dvec3(obj.worldFromObject * glm::dvec4(q, 1.0)));
+    }
+  }
+  return world;
+}
+
+// Per-thread buffers, reused from tile to tile.
+struct TileWorkspace {
+  TileSamples samples;
+  ShadingScratch scratch;
+  std::vector<glm::vec3> colour;
+  std::vector<const DicedPatch*> patches;
+  double raster = 0.0, shade = 0.0, filter = 0.0;
+  int64_t overlaps = 0, shaded = 0;
+  float minDepth = std::numeric_limits<float>::infinity();
+  float maxDepth = -std::numeric_limits<float>::infinity();
+};
+
+const char* ModeName(RenderMode m) {
+  switch (m) {
+    case RenderMode::Phong:
+      return "phong";
+    case RenderMode::PhongMesh:
+      return "phong-mesh";
+    case RenderMode::Gouraud:
+      return "gouraud";
+    case RenderMode::Facet:
+      return "facet";
+    case RenderMode::Flat:
+      return "flat";
+    case RenderMode::Wireframe:
+      return "wireframe";
+    case RenderMode::Normals:
+      return "normals";
+    case RenderMode::UV:
+      return "uv";
+    case RenderMode::Depth:
+      return "depth";
+    case RenderMode::Patch:
+      return "patch";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string DescribeRender(const RenderOptions& o) {
+  std::ostringstream s;
+  const int strata = std::max(1, int(std::lround(std::sqrt(double(o.samplesPerPixel)))));
+  s << "patchlight render: mode " << ModeName(o.mode) << ", " << o.width << "x" << o.height << ", "
+    << strata * strata << " samples/pixel, filter " << o.filter;
+  if (o.filterWidth > 0.0f) s << " width " << o.filterWidth;
+  s << ", shading rate " << o.shadingRate << " px, seed " << o.seed;
+  return s.str();
+}
+
+Image Render(const Scene& scene, const RenderOptions& options, std::string* error,
+             RenderStats* statsOut) {
+  const Clock::time_point tStart = Clock::now();
+  RenderStats stats;
+  if (!Validate(scene, options, error)) return Image{};
+  FilterTable filter;
+  if (!FilterTable::Create(options.filter, options.filterWidth, &filter, error)) return Image{};
+
+  const int width = options.width, height = options.height;
+  const Bounds3 bounds = WorldBounds(scene);
+  const CameraDesc camDesc =
+      scene.autoCamera ? FrameBounds(bounds, double(width) / height) : scene.camera;
+  const Camera camera(camDesc, width, height);
+  std::vector<Light> lights = scene.lights;
+  if (lights.empty() && scene.autoLights) lights = DefaultLights(camDesc, bounds);
+  const ShadingSetup setup = MakeShadingSetup(scene, camera, options.mode, lights);
+
+  const int strata = std::max(1, int(std::lround(std::sqrt(double(options.samplesPerPixel)))));
+  const int margin = filter.Margin();
+  DiceOptions dice;
+  dice.shadingRate = options.shadingRate;
+  dice.margin = margin + 1.0;
+  // The near limit scales with the scene so that it means "at the eye", not a clipping plane.
+  const double sceneScale =
+      glm::length(camDesc.eye - bounds.Center()) + glm::length(bounds.Diagonal());
+  dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);
+  const float nearDepth = float(dice.nearDepth);
+
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  stats.threads = arena.max_concurrency();
+  stats.samplesPerPixel = strata * strata;
+
+  // --- dice every patch ------------------------------------------------------------------
+  const Clock::time_point tDice = Clock::now();
+  struct PatchRef {
+    int object, patch;
+  };
+  std::vector<PatchRef> refs;
+  for (size_t o = 0; o < scene.objects.size(); ++o)
+    for (int p = 0; p < scene.objects[o].surface->NumPatches(); ++p) refs.push_back({int(o), p});
+  stats.patches = int(refs.size());
+  std::vector<DicedPatch> diced(refs.size());
+  std::vector<char> kept(refs.size(), 0);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, refs.size(), 1), [&](const auto& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        const SceneObject& obj = scene.objects[refs[i].object];
+        kept[i] = DicePatch(*obj.surface, refs[i].object, refs[i].patch, obj.worldFromObject,
+                            camera, dice, &diced[i]);
+      }
+    });
+  });
+  for (size_t i = 0; i < refs.size(); ++i) {
+    if (!kept[i]) ++stats.patchesCulled;
+    stats.micropolygons += int64_t(diced[i].triangles.size());
+  }
+  stats.diceSeconds = Seconds(tDice, Clock::now());
+
+  // --- bin patches into tiles, in patch order (so depth ties resolve the same way always) --
+  const int tileSize = std::min(options.tileSize, std::max(width, height));
+  const int tilesX = (width + tileSize - 1) / tileSize, tilesY = (height + tileSize - 1) / tileSize;
+  stats.tiles = tilesX * tilesY;
+  std::vector<std::vector<uint32_t>> bins(size_t(tilesX) * tilesY);
+  for (size_t i = 0; i < diced.size(); ++i) {
+    const DicedPatch& d = diced[i];
+    if (!kept[i] || d.chunks.empty()) continue;
+    // Tile t's samples cover pixels [t·T − M, (t+1)·T + M).
+    const int tx0 = std::max(0, int(std::floor((d.x0 - margin) / tileSize)));
+    const int ty0 = std::max(0, int(std::floor((d.y0 - margin) / tileSize)));
+    const int tx1 = std::min(tilesX - 1, int(std::floor((d.x1 + margin) / tileSize)));
+    const int ty1 = std::min(tilesY - 1, int(std::floor((d.y1 + margin) / tileSize)));
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) bins[size_t(ty) * tilesX + tx].push_back(uint32_t(i));
+  }
+
+  // --- tiles in parallel ----------------------------------------------------------------
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgba.assign(size_t(width) * height * 4, 0.0f);
+  tbb::enumerable_thread_specific<TileWorkspace> workspaces;
+  const Clock::time_point tTiles = Clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const auto& range) {
+      TileWorkspace& ws = workspaces.local();
+      for (int t = range.begin(); t != range.end(); ++t) {
+        const int tx = t % tilesX, ty = t / tilesX;
+        const int x0 = tx * tileSize, y0 = ty * tileSize;
+        const int x1 = std::min(width, x0 + tileSize), y1 = std::min(height, y0 + tileSize);
+        SampleRegion region;
+        region.x0 = x0 - margin;
+        region.y0 = y0 - margin;
+        region.width = (x1 - x0) + 2 * margin;
+        region.height = (y1 - y0) + 2 * margin;
+        region.strata = strata;
+
+        const Clock::time_point a = Clock::now();
+        ws.samples.Reset(region, options.seed);
+        const std::vector<uint32_t>& bin = bins[t];
+        ws.patches.clear();
+        for (uint32_t k = 0; k < bin.size(); ++k) {
+          ws.patches.push_back(&diced[bin[k]]);
+          ws.overlaps += RasterizePatch(diced[bin[k]], k, nearDepth, ws.samples);
+        }
+        const Clock::time_point b = Clock::now();
+        ws.shaded += ShadeSamples(ws.samples, ws.patches, setup, ws.scratch, ws.colour, x0, y0, x1,
+                                  y1, &ws.minDepth, &ws.maxDepth);
+        const Clock::time_point c = Clock::now();
+        ResolvePixels(ws.samples, ws.colour, filter, x0, y0, x1, y1, &image);
+        const Clock::time_point d = Clock::now();
+        ws.raster += Seconds(a, b);
+        ws.shade += Seconds(b, c);
+        ws.filter += Seconds(c, d);
+      }
+    });
+  });
+  stats.tilesSeconds = Seconds(tTiles, Clock::now());
+
+  float minDepth = std::numeric_limits<float>::infinity();
+  float maxDepth = -std::numeric_limits<float>::infinity();
+  for (const TileWorkspace& ws : workspaces) {
+    stats.rasterSeconds += ws.raster;
+    stats.shadeSeconds += ws.shade;
+    stats.filterSeconds += ws.filter;
+    stats.micropolygonTileOverlaps += ws.overlaps;
+    stats.samplesShaded += ws.shaded;
+    minDepth = std::min(minDepth, ws.minDepth);
+    maxDepth = std::max(maxDepth, ws.maxDepth);
+  }
+
+  // Depth: the film filtered raw depth·coverage; the map d → (d − dmin)/(dmax − dmin) is
+  // affine, so applying it to premultiplied pixels is exact: c' = (c − α·dmin)/(dmax − dmin).
+  if (options.mode == RenderMode::Depth) {
+    const float range = maxDepth > minDepth ? maxDepth - minDepth : 0.0f;
+    const float inv = range > 0.0f ? 1.0f / range : 0.0f;
+    for (size_t p = 0; p < image.rgba.size(); p += 4) {
+      const float alpha = image.rgba[p + 3];
+      for (int c = 0; c < 3; ++c) {
+        const float v = range > 0.0f ? (image.rgba[p + c] - alpha * minDepth) * inv : 0.0f;
+        image.rgba[p + c] = std::clamp(v, 0.0f, std::max(alpha, 0.0f));
+      }
+    }
+  }
+
+  stats.samples = int64_t(width) * height * strata * strata;
+  stats.totalSeconds = Seconds(tStart, Clock::now());
+  if (statsOut) *statsOut = stats;
+  return image;
+}
+
+}  // namespace patchlight

@@ -1,0 +1,54 @@
+// patchlight — render: the whole pipeline, scene in, image out.
+//
+//   dice (every patch, rates from projected size) → bin patches into tiles → per tile, in
+//   parallel (oneTBB): rasterize samples with a depth test → shade each visible sample at its
+//   own (u,v) with the exact normal → filter samples into the tile's pixels.
+//
+// Principles: pixel centres at +0.5, raster y down; linear float RGBA, premultiplied, alpha =
+// coverage; deterministic: the same scene, options and seed give the same image bit for bit,
+// whatever the tile size's effect on scheduling and whatever the number of threads (sample
+// positions hash (x, y, sample, seed); each tile is computed independently, including a margin
+// of samples of the filter radius). Memory per tile is bounded; only the diced geometry and
+// the output image scale with the whole frame.
+//
+// Error contract: Render returns an empty Image (width 0) and sets *error to one line for
+// impossible options (size, samples, shading rate, an unknown filter, a mode not implemented)
+// or an invalid scene (an object without a surface, a material index out of range).
+#pragma once
+
+#include "render/scene.h"
+
+#include <cstdint>
+#include <string>
+
+namespace patchlight {
+
+/// What a render did, for the command line to print. Stage times of the tile stages
+/// (raster, shade, filter) are summed over threads; dice and the tile pass are wall times.
+struct RenderStats {
+  int patches = 0;                       ///< patches in the scene
+  int patchesCulled = 0;                 ///< outside the view
+  int64_t micropolygons = 0;             ///< triangles diced
+  int64_t micropolygonTileOverlaps = 0;  ///< micropolygon × tile rasterizations
+  int64_t samples = 0;                   ///< width × height × samples per pixel
+  int64_t samplesShaded = 0;             ///< visible samples shaded (tile margins included)
+  int tiles = 0;
+  int threads = 0;
+  int samplesPerPixel = 0;  ///< after rounding to a square
+  double diceSeconds = 0.0;
+  double rasterSeconds = 0.0;
+  double shadeSeconds = 0.0;
+  double filterSeconds = 0.0;
+  double tilesSeconds = 0.0;  ///< wall time of the parallel tile pass
+  double totalSeconds = 0.0;
+};
+
+/// Renders `scene`. See the error contract above.
+Image Render(const Scene& scene, const RenderOptions& options, std::string* error,
+             RenderStats* stats = nullptr);
+
+/// One line describing the settings (mode, size, samples, filter, shading rate, seed), for an
+/// image's ImageDescription.
+std::string DescribeRender(const RenderOptions& options);
+
+}  // namespace patchlight

@@ -1,0 +1,248 @@
+// Render: coverage of a square, depth test, watertight sphere silhouettes, determinism.
+#include "render/renderer.h"
+
+#include "render/camera.h"
+#include "surfaces/analytic_surfaces.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+
+namespace patchlight {
+namespace {
+
+// An orthographic camera looking down −z at the xy plane, `pixelsPerUnit` px per unit.
+CameraDesc TopDown(double orthoHeight) {
+  CameraDesc c;
+  c.eye = {0, 0, 10};
+  c.target = {0, 0, 0};
+  c.up = {0, 1, 0};
+  c.projection = Projection::Orthographic;
+  c.orthoHeight = orthoHeight;
+  return c;
+}
+
+Material FlatColour(glm::vec3 c) {
+  Material m;
+  m.color = c;
+  return m;
+}
+
+TEST(RenderTest, SquareCoversExactlyItsPixels) {
+  // 64×64 px over 4 units: 16 px per unit. The square [−1.03, 1.03]² covers raster
+  // [15.52, 48.48]², so pixels 16..47 are inside, 15 and 48 partially (48%), others empty.
+  Scene scene;
+  scene.objects.push_back({MakePlane({-1.03, -1.03, 0}, {2.06, 0, 0}, {0, 2.06, 0}, 2, 3)});
+  scene.materials = {FlatColour({0.25f, 0.5f, 1.0f})};
+  scene.camera = TopDown(4.0);
+  RenderOptions opt{.mode = RenderMode::Flat, .width = 64, .height = 64, .samplesPerPixel = 16};
+  opt.filter = "box";
+  opt.filterWidth = 1.0f;  // each pixel averages its own samples only
+  std::string error;
+  const Image img = Render(scene, opt, &error);
+  ASSERT_EQ(img.width, 64) << error;
+  const double edge = 0.48;  // covered fraction of the border pixels
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const float a = img.Pixel(x, y)[3];
+      const bool inX = x >= 16 && x <= 47, inY = y >= 16 && y <= 47;
+      const bool borderX = x == 15 || x == 48, borderY = y == 15 || y == 48;
+      if (inX && inY) {
+        ASSERT_EQ(a, 1.0f) << x << "," << y;
+        // Premultiplied colour = material colour where fully covered.
+        ASSERT_FLOAT_EQ(img.Pixel(x, y)[2], 1.0f);
+        ASSERT_FLOAT_EQ(img.Pixel(x, y)[0], 0.25f);
+      } else if ((borderX && (inY || borderY)) || (borderY && inX)) {
+        const double expected = (borderX ? edge : 1.0) * (borderY ? edge : 1.0);
+        // 4×4 strata: along a straight edge each stratum row has one partly covered stratum,
+        // so the estimate is within 4 of 16 samples (0.25) of the true fraction.
+        EXPECT_NEAR(a, expected, 0.25) << x << "," << y;
+        EXPECT_NEAR(img.Pixel(x, y)[1], 0.5f * a, 1e-6f);  // premultiplied
+      } else {
+        ASSERT_EQ(a, 0.0f) << x << "," << y;
+      }
+    }
+  }
+}
+
+TEST(RenderTest, NearerSurfaceWinsDepthTest) {
+  // Two overlapping squares at z = 0 and z = 1 (nearer to the eye at z = 10); in either
+  // object order the centre shows the nearer one's colour.
+  for (int order = 0; order < 2; ++order) {
+    Scene scene;
+    scene.materials = {FlatColour({1, 0, 0}), FlatColour({0, 1, 0})};
+    SceneObject farObj{MakePlane({-1, -1, 0}, {2, 0, 0}, {0, 2, 0})};
+    SceneObject nearObj{MakePlane({-0.5, -0.5, 1}, {1, 0, 0}, {0, 1, 0})};
+    nearObj.material = 1;
+    if (order == 0) {
+      scene.objects = {farObj, nearObj};
+    } else {
+      scene.objects = {nearObj, farObj};
+    }
+    scene.camera = TopDown(4.0);
+    for (Projection proj : {Projection::Orthographic, Projection::Perspective}) {
+      scene.camera.projection = proj;
+      RenderOptions opt{.mode = RenderMode::Flat, .width = 32, .height = 32, .samplesPerPixel = 4};
+      std::string error;
+      const Image img = Render(scene, opt, &error);
+      ASSERT_EQ(img.width, 32) << error;
+      const float* c = img.Pixel(16, 16);
+      EXPECT_FLOAT_EQ(c[1], 1.0f);
+      EXPECT_FLOAT_EQ(c[0], 0.0f);
+      // Ortho: 8 px per unit, the far square's corner region (−0.8, −0.8) stays red.
+      if (proj == Projection::Orthographic) {
+        EXPECT_FLOAT_EQ(img.Pixel(10, 22)[0], 1.0f);
+      }
+    }
+  }
+}
+
+// True when the ray through raster (x, y) hits the sphere (center, radius).
+bool RayHitsSphere(const Camera& cam, double x, double y, glm::dvec3 center, double radius) {
+  const double s = cam.PixelsPerUnit();
+  const glm::dvec3 dirCam((x - 0.5 * cam.Width()) / s, -(y - 0.5 * cam.Height()) / s, -1.0);
+  const glm::dvec3 dir = glm::normalize(glm::dvec3(cam.worldFromCamera() * glm::dvec4(dirCam, 0)));
+  const glm::dvec3 oc = center - cam.Eye();
+  const double along = glm::dot(oc, dir);
+  return along > 0 && glm::length(oc - along * dir) < radius;
+}
+
+TEST(RenderTest, ClosedSphereShowsNoBackgroundInsideSilhouette) {
+  // Several views, including straight at a pole (collapsed edges, rate 1) and along a seam.
+  const glm::dvec3 center(0.3, -0.2, 0.1);
+  const double radius = 1.0;
+  Scene scene;
+  scene.objects.push_back({MakeSphere(center, radius, 8, 4)});
+  const glm::dvec3 eyes[] = {{0, -5, 0}, {0, 0, 5}, {0, 0, -4}, {3, 2, 1.5}, {-2, 3, -3}};
+  for (const glm::dvec3& eyeDir : eyes) {
+    scene.camera.eye = center + eyeDir;
+    scene.camera.target = center + glm::dvec3(0.2, 0.1, 0);  // off-centre silhouette
+    scene.camera.up =
+        std::abs(eyeDir.x) + std::abs(eyeDir.y) < 1e-9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    scene.camera.fovDegrees = 45.0;
+    RenderOptions opt{.width = 96, .height = 80, .samplesPerPixel = 9};
+    opt.filter = "box";
+    opt.filterWidth = 1.0f;
+    std::string error;
+    const Image img = Render(scene, opt, &error);
+    ASSERT_EQ(img.width, 96) << error;
+    const Camera cam(scene.camera, 96, 80);
+    int inside = 0;
+    for (int y = 0; y < 80; ++y) {
+      for (int x = 0; x < 96; ++x) {
+        // Skip the 1.5 px band around the analytic silhouette: test the pixel's centre and
+        // points 2 px away (its half-diagonal 0.71 plus the band) in eight directions.
+        bool allIn = true, allOut = true;
+        for (int d = 0; d < 9; ++d) {
+          const double a = d * 0.7853981633974483;
+          const double r = d == 8 ? 0.0 : 2.0;
+          const bool hit = RayHitsSphere(cam, x + 0.5 + r * std::cos(a), y + 0.5 + r * std::sin(a),
+                                         center, radius);
+          allIn = allIn && hit;
+          allOut = allOut && !hit;
+        }
+        const float* p = img.Pixel(x, y);
+        for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(p[c]));
+        if (allIn) {
+          ++inside;
+          ASSERT_EQ(p[3], 1.0f) << "background inside the silhouette at " << x << "," << y
+                                << " eye offset " << eyeDir.x << "," << eyeDir.y << "," << eyeDir.z;
+          EXPECT_GT(p[0] + p[1] + p[2], 0.0f);  // lit (ambient at least)
+        }
+        if (allOut) {
+          ASSERT_EQ(p[3], 0.0f) << "coverage outside at " << x << "," << y;
+        }
+      }
+    }
+    EXPECT_GT(inside, 500);  // the test looked at a real disc
+  }
+}
+
+TEST(RenderTest, DeterministicAcrossThreadsAndTiling) {
+  Scene scene;
+  scene.objects.push_back({MakeTorus({0, 0, 0}, 1.0, 0.4, 6, 4)});
+  scene.objects.push_back({MakeSphere({0.5, 0.3, 0.6}, 0.5)});
+  scene.autoCamera = true;
+  RenderOptions base{.width = 80, .height = 60, .samplesPerPixel = 16, .seed = 7};
+  std::string error;
+  const Image ref = Render(scene, base, &error);
+  ASSERT_EQ(ref.width, 80) << error;
+  RenderOptions variants[4] = {base, base, base, base};
+  variants[0].threads = 1;
+  variants[1].threads = 2;
+  variants[2].tileSize = 7;
+  variants[3].tileSize = 1000;
+  for (const RenderOptions& v : variants) {
+    const Image img = Render(scene, v, &error);
+    ASSERT_EQ(img.rgba.size(), ref.rgba.size()) << error;
+    EXPECT_TRUE(img.rgba == ref.rgba) << "threads " << v.threads << " tile " << v.tileSize;
+  }
+  // A different seed moves the samples, so the edges change.
+  RenderOptions other = base;
+  other.seed = 8;
+  EXPECT_FALSE(Render(scene, other, &error).rgba == ref.rgba);
+}
+
+TEST(RenderTest, DataViewsAreFiniteAndBounded) {
+  Scene scene;
+  scene.objects.push_back({MakeSphere({0, 0, 0}, 1.0)});
+  scene.autoCamera = true;
+  for (RenderMode mode : {RenderMode::Phong, RenderMode::Normals, RenderMode::UV, RenderMode::Depth,
+                          RenderMode::Patch, RenderMode::Flat}) {
+    RenderOptions opt{.mode = mode, .width = 40, .height = 30, .samplesPerPixel = 4};
+    std::string error;
+    const Image img = Render(scene, opt, &error);
+    ASSERT_EQ(img.width, 40) << error;
+    float minDepthSeen = 1.0f, maxDepthSeen = 0.0f;
+    for (size_t i = 0; i < img.rgba.size(); i += 4) {
+      const float a = img.rgba[i + 3];
+      ASSERT_GE(a, 0.0f);
+      ASSERT_LE(a, 1.0f + 1e-6f);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_TRUE(std::isfinite(img.rgba[i + c]));
+        if (mode != RenderMode::Phong) {
+          // Data views are in [0,1] un-premultiplied, so premultiplied values are ≤ alpha.
+          ASSERT_LE(img.rgba[i + c], a + 1e-5f);
+          ASSERT_GE(img.rgba[i + c], -1e-6f);
+        }
+      }
+      if (mode == RenderMode::Depth && a == 1.0f) {
+        minDepthSeen = std::min(minDepthSeen, img.rgba[i]);
+        maxDepthSeen = std::max(maxDepthSeen, img.rgba[i]);
+      }
+    }
+    // Depth is normalized over the visible range: the nearest point is 0 (a fully covered
+    // pixel there averages depths within ~1 px of it: < 0.02 of the range), and the fully
+    // covered pixels toward the limb reach well up the range (the limb itself is partly
+    // covered, so 1 is only approached).
+    if (mode == RenderMode::Depth) {
+      EXPECT_LT(minDepthSeen, 0.02f);
+      EXPECT_GT(maxDepthSeen, 0.25f);
+    }
+  }
+}
+
+TEST(RenderTest, ClearErrors) {
+  Scene scene;
+  scene.objects.push_back({MakeSphere({0, 0, 0}, 1.0)});
+  std::string error;
+  RenderOptions opt{.mode = RenderMode::Wireframe, .width = 8, .height = 8};
+  EXPECT_EQ(Render(scene, opt, &error).width, 0);
+  EXPECT_NE(error.find("wireframe"), std::string::npos) << error;
+  opt.mode = RenderMode::Phong;
+  opt.filter = "no-such-filter";
+  EXPECT_EQ(Render(scene, opt, &error).width, 0);
+  EXPECT_NE(error.find("no-such-filter"), std::string::npos) << error;
+  opt.filter = "gaussian";
+  opt.width = 0;
+  EXPECT_EQ(Render(scene, opt, &error).width, 0);
+  opt.width = 8;
+  scene.objects[0].material = 3;
+  EXPECT_EQ(Render(scene, opt, &error).width, 0);
+  EXPECT_NE(error.find("material"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace patchlight
