@@ -2,6 +2,8 @@
 // differences, and the exact operations (degree elevation, splitting), plain and rational.
 #include "surfaces/bezier_patch.h"
 
+#include "surfaces/builtin_models.h"
+
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
@@ -203,6 +205,25 @@ TEST(BezierPatchTest, SplitKeepsTheSurface) {
         EXPECT_LT(MaxAbs(rv.EvaluateOne(a).P - p.EvaluateOne({a.x, at + (1 - at) * a.y}).P), 1e-12);
         // Chain rule: d/du' of the left half is at·dPdu.
         EXPECT_LT(MaxAbs(lu.EvaluateOne(a).dPdu - at * p.EvaluateOne({at * a.x, a.y}).dPdu), 1e-10);
+      }
+    }
+  }
+}
+
+TEST(BezierPatchTest, RationalSphereStaysOnTheSphereAfterElevationAndSplit) {
+  // Exactness of the homogeneous operations on a surface whose points are known: |P| = 1.
+  const auto sphere = MakeRationalSphere();
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> t(0.0, 1.0);
+  for (const BezierPatch& octant : sphere->Patches()) {
+    const auto [a, b] = octant.SplitU(0.3);
+    const auto [c, d] = octant.ElevateV().SplitV(0.5);
+    for (const BezierPatch* p : {&a, &b, &c, &d}) {
+      EXPECT_TRUE(p->IsRational());
+      for (int k = 0; k < 20; ++k) {
+        const SurfaceSample s = p->EvaluateOne({t(rng), t(rng)});
+        EXPECT_NEAR(glm::length(s.P), 1.0, 1e-14);                // unit values, rounding only
+        EXPECT_LT(glm::length(s.N - glm::normalize(s.P)), 1e-8);  // ≤ pole switch, see normal_test
       }
     }
   }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace patchlight {
@@ -97,6 +98,29 @@ TEST(NormalTest, RationalSphereNormalIsTheRadiusPolesIncluded) {
       EXPECT_LT(glm::length(pole.N - glm::dvec3(0, 0, patch < 4 ? 1.0 : -1.0)), 1e-12);
     }
   }
+}
+
+TEST(NormalTest, AnalyticBuiltinsMatchTheirClosedFormNormals) {
+  // Torus and cylinder have no degenerate points: the cross product is the implicit gradient
+  // direction to rounding. The sphere (poles included) is covered above.
+  for (const char* name : {"builtin:torus", "builtin:cylinder", "builtin:sphere"}) {
+    std::string error;
+    const auto model = BuiltinModel(name, &error);
+    ASSERT_TRUE(model) << error;
+    const ClosedFormNormal exact = BuiltinClosedFormNormal(name);
+    ASSERT_NE(exact, nullptr);
+    for (int patch = 0; patch < model->NumPatches(); ++patch) {
+      for (int i = 0; i <= 16; ++i) {
+        for (int j = 0; j <= 16; ++j) {
+          const SurfaceSample s = model->EvaluateOne(patch, {j / 16.0, i / 16.0});
+          ASSERT_TRUE(s.normalDefined);
+          // 1e-13: exact rational surfaces, ≈ 50 flops of rounding on unit-size values.
+          EXPECT_LT(glm::length(s.N - exact(s.P)), 1e-13) << name << " " << patch;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(BuiltinClosedFormNormal("builtin:teapot"), nullptr);
 }
 
 TEST(NormalTest, TeapotKnobAndBottomHaveVerticalNormalsAlongTheirCollapsedEdge) {
