@@ -30,6 +30,8 @@ target_sources(unit_tests PRIVATE
   obj_cage_reader_test.cpp
   subdivision_surface_test.cpp
 )
+# The subdivision tests hold Bfr against Far (uniform refinement, limit masks) directly.
+target_link_libraries(unit_tests PRIVATE OpenSubdiv::osdCPU)
 
 target_compile_definitions(unit_tests PRIVATE
   PATCHLIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
