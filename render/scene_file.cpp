@@ -490,6 +490,9 @@ bool Reader::ReadDocument(const Json& root, SceneFile* s) {
       s->scene.lights.push_back(l);
     }
     s->given.lights = true;
+    // The file chose its lights: an empty array is a deliberately dark (ambient-only) scene,
+    // not a request for Render's default lights.
+    s->scene.autoLights = false;
   }
   // materials[0] is plastic; the file's own "plastic" replaces it.
   std::map<std::string, int, std::less<>> index{{"plastic", 0}};

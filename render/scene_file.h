@@ -73,7 +73,9 @@ struct SceneFileGiven {
   bool eye = false, target = false, up = false, fov = false, projection = false,
        orthoHeight = false;
   bool ambient = false;
-  bool lights = false;  ///< a "lights" array was given (possibly empty: deliberately dark)
+  /// A "lights" array was given (possibly empty: deliberately dark); then scene.autoLights is
+  /// false too.
+  bool lights = false;
   bool mode = false;
 };
 

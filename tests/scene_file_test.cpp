@@ -201,6 +201,11 @@ TEST(SceneFile, EmptyLightsArrayIsGiven) {
   ASSERT_TRUE(s.has_value()) << error;
   EXPECT_TRUE(s->given.lights);
   EXPECT_TRUE(s->scene.lights.empty());
+  EXPECT_FALSE(s->scene.autoLights);
+  // Without the key, Render's default lights stay on.
+  const std::optional<SceneFile> none = Read("{}", &error);
+  ASSERT_TRUE(none.has_value()) << error;
+  EXPECT_TRUE(none->scene.autoLights);
 }
 
 TEST(SceneFile, PlasticDefinedInTheFileReplacesTheDefault) {
