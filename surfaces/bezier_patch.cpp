@@ -30,19 +30,20 @@ constexpr int kMaxOrder = kMaxBezierDegree + 1;
 //   B^n_i(t) by the triangular recurrence B^k_i = (1−t)·B^{k−1}_i + t·B^{k−1}_{i−1} (stable,
 //   no binomials), then  B^n_i' = n·(B^{n−1}_{i−1} − B^{n−1}_i)  and
 //   B^n_i'' = n(n−1)·(B^{n−2}_{i−2} − 2·B^{n−2}_{i−1} + B^{n−2}_i).
+// Entries 0..n are written before they are read; left uninitialized on the hot path.
 struct Basis {
-  std::array<double, kMaxOrder> b{};
-  std::array<double, kMaxOrder> d1{};
-  std::array<double, kMaxOrder> d2{};
+  std::array<double, kMaxOrder> b;
+  std::array<double, kMaxOrder> d1;
+  std::array<double, kMaxOrder> d2;
 };
 
 void Bernstein(int n, double t, bool wantSecond, Basis& out) {
-  std::array<double, kMaxOrder + 2> cur{}, lower1{}, lower2{};
+  std::array<double, kMaxOrder + 2> cur{}, lower1, lower2;
   const double s = 1.0 - t;
   cur[0] = 1.0;
   for (int k = 1; k <= n; ++k) {
-    if (k == n - 1) lower2 = cur;  // degree n−2
-    if (k == n) lower1 = cur;      // degree n−1
+    if (wantSecond && k == n - 1) lower2 = cur;  // degree n−2
+    if (k == n) lower1 = cur;                    // degree n−1
     for (int i = k; i >= 0; --i) cur[i] = s * cur[i] + (i > 0 ? t * cur[i - 1] : 0.0);
   }
   for (int i = 0; i <= n; ++i) {

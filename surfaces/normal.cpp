@@ -26,12 +26,16 @@ glm::dvec2 IntoDomain(glm::dvec2 uv, PatchDomain domain) {
 }  // namespace
 
 bool IsDegenerate(const glm::dvec3& dPdu, const glm::dvec3& dPdv, double lengthScale) {
-  const double lu = glm::length(dPdu);
-  const double lv = glm::length(dPdv);
-  if (!(lu > kDegenerateTolerance * lengthScale) || !(lv > kDegenerateTolerance * lengthScale))
-    return true;
-  // |Su × Sv| = |Su|·|Sv|·sin(angle): parallel derivatives give a noise-only direction.
-  return !(glm::length(glm::cross(dPdu, dPdv)) > kDegenerateTolerance * lu * lv);
+  // Squared comparisons (no square roots on the hot path): |Su|, |Sv| against tol·L, and
+  // |Su × Sv| = |Su|·|Sv|·sin(angle) against tol·|Su|·|Sv| (parallel derivatives give a
+  // noise-only direction).
+  constexpr double kTol2 = kDegenerateTolerance * kDegenerateTolerance;
+  const double lu2 = glm::dot(dPdu, dPdu);
+  const double lv2 = glm::dot(dPdv, dPdv);
+  const double scale2 = kTol2 * lengthScale * lengthScale;
+  if (!(lu2 > scale2) || !(lv2 > scale2)) return true;
+  const glm::dvec3 c = glm::cross(dPdu, dPdv);
+  return !(glm::dot(c, c) > kTol2 * lu2 * lv2);
 }
 
 glm::dvec3 TaylorNormalStep(glm::dvec2 uv, PatchDomain domain, const glm::dvec3& dPdu,
