@@ -5,6 +5,7 @@ target_sources(patchlight PRIVATE
   cli_render.cpp
   cli_eval.cpp
   cli_info.cpp
+  cli_model.cpp
 )
 target_link_libraries(patchlight PRIVATE render surfaces shading CLI11::CLI11 patchlight_warnings)
 # The program lands at the top of the build tree: build/release/patchlight.

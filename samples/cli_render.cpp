@@ -1,0 +1,270 @@
+// patchlight render [MODEL | SCENE.json] [options]: an image of a model or a scene.
+//
+// Precedence: built-in defaults < the scene file < the command line. Without a camera the
+// model's bounds are framed from a three-quarter view above; without lights a key and a fill
+// light are placed relative to that camera.
+#include "samples/cli.h"
+#include "samples/cli_model.h"
+
+#include "render/camera.h"
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "render/scene_file.h"
+#include "shading/materials.h"
+#include "surfaces/builtin_models.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <system_error>
+
+namespace patchlight {
+namespace {
+
+struct RenderArgs {
+  ModelArgs model;
+  std::string output;
+  std::string size;
+  std::optional<int> spp;
+  std::string eye, target, up;
+  std::optional<double> fov;
+  std::optional<double> orthoHeight;
+  std::string mode;
+  std::vector<std::string> lights;
+  std::string ambient;
+  std::string material;
+  bool flipNormals = false;
+  std::string filter;
+  std::optional<float> filterWidth;
+  std::optional<double> shadingRate;
+  std::optional<uint32_t> seed;
+  std::optional<int> threads;
+  bool quiet = false;
+};
+
+// The documented limits of one render (larger images or sample counts are almost surely a
+// typo, and would ask for more memory than the user meant).
+constexpr int kMaxImageSide = 16384;
+constexpr int kMaxSamplesPerPixel = 1024;
+
+bool ParseSize(const std::string& text, int* width, int* height, std::string* error) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) {
+    *error = "--size: expected WIDTHxHEIGHT (e.g. 1920x1080), got '" + text + "'";
+    return false;
+  }
+  if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide) {
+    *error = "--size: each side must be between 1 and " + std::to_string(kMaxImageSide) +
+             " pixels, got '" + text + "'";
+    return false;
+  }
+  *width = w;
+  *height = h;
+  return true;
+}
+
+// World-space bounds of every object: the 8 corners of each object's bounds, transformed.
+Bounds3 WorldBounds(const Scene& scene) {
+  Bounds3 world;
+  for (const SceneObject& object : scene.objects) {
+    Bounds3 b = object.surface->Bounds();
+    if (b.Empty()) continue;
+    for (int corner = 0; corner < 8; ++corner) {
+      glm::dvec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y,
+                   (corner & 4) ? b.max.z : b.min.z);
+      world.Extend(glm::dvec3(object.worldFromObject * glm::dvec4(p, 1.0)));
+    }
+  }
+  return world;
+}
+
+bool SamePath(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::exists(b, ec) && std::filesystem::equivalent(a, b, ec);
+}
+
+// The default output: the model's or scene's name with .png (builtin:teapot → teapot.png).
+std::string DefaultOutput(const std::string& model) {
+  std::string name = model.starts_with("builtin:") ? model.substr(8)
+                                                   : std::filesystem::path(model).stem().string();
+  return (name.empty() ? std::string("render") : name) + ".png";
+}
+
+int RunRender(const RenderArgs& args) {
+  std::string error;
+  const std::string& input = args.model.model;
+  const bool isScene = std::filesystem::path(input).extension() == ".json";
+
+  // 1. The scene: from a file, or one model with the program's defaults.
+  SceneFile file;
+  std::vector<std::string> inputs{input};
+  if (isScene) {
+    std::optional<SceneFile> read = ReadSceneFile(input, &error);
+    if (!read) return Fail(error);
+    file = std::move(*read);
+  } else {
+    ObjectDesc only;
+    only.model = input;
+    file.objects.push_back(only);
+  }
+  Scene& scene = file.scene;
+  RenderOptions& options = file.options;
+
+  Material cliMaterial;
+  bool hasCliMaterial = !args.material.empty();
+  if (hasCliMaterial && !ParseMaterial(args.material, &cliMaterial, &error))
+    return Fail("--material: " + error);
+  for (const ObjectDesc& desc : file.objects) {
+    ModelArgs modelArgs{.model = desc.model, .scheme = args.model.scheme.empty()
+                                                          ? desc.scheme
+                                                          : args.model.scheme};
+    LoadedModel model = LoadModelFromArgs(modelArgs, &error);
+    if (!model.surface) return Fail(error);
+    if (!IsBuiltinName(desc.model)) inputs.push_back(desc.model);
+    SceneObject object{.surface = model.surface,
+                       .worldFromObject = desc.worldFromObject,
+                       .material = desc.material,
+                       .flipNormals = desc.flipNormals != args.flipNormals};
+    if (hasCliMaterial && !desc.hasMaterial) {
+      scene.materials.push_back(cliMaterial);
+      object.material = int(scene.materials.size()) - 1;
+    }
+    scene.objects.push_back(std::move(object));
+  }
+
+  // 2. Command-line overrides.
+  if (!args.size.empty() && !ParseSize(args.size, &options.width, &options.height, &error))
+    return Fail(error);
+  if (args.spp) options.samplesPerPixel = *args.spp;
+  if (!args.filter.empty()) options.filter = args.filter;
+  if (args.filterWidth) options.filterWidth = *args.filterWidth;
+  if (args.shadingRate) options.shadingRate = *args.shadingRate;
+  if (args.seed) options.seed = *args.seed;
+  if (args.threads) options.threads = *args.threads;
+  if (!args.mode.empty()) options.mode = *ParseRenderMode(args.mode);  // checked by CLI11
+  if (!args.ambient.empty() && !ParseVec3(args.ambient, &scene.ambient, &error))
+    return Fail("--ambient: " + error);
+
+  // 3. The camera: framed from the bounds unless the file or the command line places it.
+  const Bounds3 bounds = WorldBounds(scene);
+  const bool framed = !file.given.eye && args.eye.empty();
+  if (framed) {
+    CameraDesc frame = FrameBounds(bounds, double(options.width) / options.height);
+    if (!file.given.target) scene.camera.target = frame.target;
+    if (!file.given.up) scene.camera.up = frame.up;
+    if (!file.given.fov) scene.camera.fovDegrees = frame.fovDegrees;
+    if (!file.given.orthoHeight) scene.camera.orthoHeight = frame.orthoHeight;
+    scene.camera.eye = frame.eye;
+  } else if (!file.given.target && args.target.empty()) {
+    scene.camera.target = bounds.Center();
+  }
+  if (!args.eye.empty() && !ParseVec3(args.eye, &scene.camera.eye, &error))
+    return Fail("--eye: " + error);
+  if (!args.target.empty() && !ParseVec3(args.target, &scene.camera.target, &error))
+    return Fail("--target: " + error);
+  if (!args.up.empty() && !ParseVec3(args.up, &scene.camera.up, &error))
+    return Fail("--up: " + error);
+  if (args.fov) scene.camera.fovDegrees = *args.fov;
+  if (args.orthoHeight) {
+    scene.camera.projection = Projection::Orthographic;
+    scene.camera.orthoHeight = *args.orthoHeight;
+  }
+
+  // 4. Lights: the command line's replace the file's; with none at all, Render places its
+  //    default key and fill (Scene::autoLights).
+  if (!args.lights.empty()) {
+    scene.lights.clear();
+    for (const std::string& text : args.lights) {
+      Light light;
+      if (!ParseLight(text, &light, &error)) return Fail("--light: " + error);
+      scene.lights.push_back(light);
+    }
+  }
+
+  // 5. Where the image goes: never over one of the inputs.
+  std::string output = !args.output.empty()  ? args.output
+                       : !file.output.empty() ? file.output
+                                              : DefaultOutput(input);
+  for (const std::string& in : inputs)
+    if (SamePath(output, in))
+      return Fail(output + ": refusing to write the image over an input file");
+
+  RenderStats stats;
+  Image image = Render(scene, options, &error, &stats);
+  if (image.width == 0) return Fail(error);
+  ImageMetadata metadata{.description = DescribeRender(options)};
+  if (!WriteImage(output, image, metadata, &error)) return Fail(error);
+  if (!args.quiet)
+    std::fprintf(stderr,
+                 "patchlight: wrote %s (%dx%d, %d spp, %d patches, %lld micropolygons) in "
+                 "%.2f s\n",
+                 output.c_str(), options.width, options.height, stats.samplesPerPixel,
+                 stats.patches, static_cast<long long>(stats.micropolygons), stats.totalSeconds);
+  return 0;
+}
+
+std::string JoinNames(std::span<const std::string_view> names) {
+  std::string out;
+  for (std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
+}  // namespace
+
+CommandRunner AddRenderCommand(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "Render a model or a JSON scene to an image (.png 8-bit sRGB, .exr linear float, .tif "
+      "8-bit sRGB; alpha is coverage). Every visible sample is lit with the exact normal.");
+  AddModelOptions(cmd, &args->model, /*modelRequired=*/false);
+  cmd->get_option("model")->description(
+      cmd->get_option("model")->get_description() + "; or a .json scene file");
+  cmd->add_option("-o,--output", args->output,
+                  "Output image; the extension picks the format (default: the model's name "
+                  "with .png, e.g. teapot.png)");
+  cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT (default 1920x1080)");
+  cmd->add_option("--spp", args->spp,
+                  "Samples per pixel, stratified and jittered (rounded to a square; default 16)")
+      ->check(CLI::Range(1, kMaxSamplesPerPixel));
+  cmd->add_option("--eye", args->eye, "Camera position X,Y,Z (default: framed from the bounds)");
+  cmd->add_option("--target", args->target, "Point looked at X,Y,Z (default: bounds centre)");
+  cmd->add_option("--up", args->up, "Up vector X,Y,Z (default 0,0,1)");
+  cmd->add_option("--fov", args->fov, "Vertical field of view, degrees (default 30 when framed)")
+      ->check(CLI::Range(0.01, 179.0));
+  cmd->add_option("--ortho", args->orthoHeight,
+                  "Orthographic projection with this view height in world units")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--mode", args->mode, "What to show: " + JoinNames(RenderModeNames()))
+      ->check(CLI::IsMember(std::vector<std::string>(RenderModeNames().begin(),
+                                                     RenderModeNames().end())));
+  cmd->add_option("--light", args->lights,
+                  "A light (repeatable; replaces the default pair): point:X,Y,Z[:R,G,B], "
+                  "dir:DX,DY,DZ[:R,G,B] or spot:X,Y,Z:DX,DY,DZ[:R,G,B[:cone[:delta[:exp]]]]");
+  cmd->add_option("--ambient", args->ambient, "Ambient light R,G,B (default 1,1,1)");
+  cmd->add_option("--material", args->material,
+                  "Material: a preset (" + JoinNames(MaterialPresetNames()) +
+                      ") or ka,kd,ks,n (default plastic)");
+  cmd->add_flag("--flip-normals", args->flipNormals,
+                "Reverse the model's orientation (N -> -N), e.g. for Newell's teacup");
+  cmd->add_option("--filter", args->filter,
+                  "Reconstruction filter (default gaussian): " + JoinNames(FilterNames()))
+      ->check(CLI::IsMember(std::vector<std::string>(FilterNames().begin(), FilterNames().end())));
+  cmd->add_option("--filter-width", args->filterWidth,
+                  "Filter width in pixels (default: the filter's recommended width)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--shading-rate", args->shadingRate,
+                  "Target micropolygon edge length in pixels (default 1)")
+      ->check(CLI::Range(0.05, 64.0));
+  cmd->add_option("--seed", args->seed, "Seed of the sample jitter (default 0)");
+  cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
+  return [args] { return RunRender(*args); };
+}
+
+}  // namespace patchlight
