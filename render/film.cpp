@@ -41,37 +41,85 @@ bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
       t.table_[size_t(j) * t.size_ + i] = std::isfinite(value) ? value : 0.0f;
     }
   }
+  // Separable filters also get fine 1-D tables: the resolve then multiplies two factors per
+  // sample instead of indexing a 2-D table.
+  t.separable_ = f->separable();
+  if (t.separable_) {
+    const int n = std::max(1, int(std::ceil(2.0f * t.radius_ * kCells1DPerPixel)));
+    t.xTable_.resize(n);
+    t.yTable_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const float d = (i + 0.5f) / kCells1DPerPixel - t.radius_;
+      const float wx = f->xfilt(d), wy = f->yfilt(d);
+      t.xTable_[i] = std::isfinite(wx) ? wx : 0.0f;
+      t.yTable_[i] = std::isfinite(wy) ? wy : 0.0f;
+    }
+  }
   *out = std::move(t);
   return true;
 }
 
 void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& colour,
-                   const FilterTable& filter, int x0, int y0, int x1, int y1, Image* image) {
+                   const FilterTable& filter, int x0, int y0, int x1, int y1, FilmScratch& sc,
+                   Image* image) {
   const SampleRegion& r = samples.region;
   const int spp = r.SamplesPerPixel();
   const int m = filter.Margin();
+  const int taps = 2 * m + 1;
+  const size_t n = samples.id.size();
+
+  // Which sample pixels have any hit: pixels with none in reach are background (0).
+  sc.pixelHit.assign(size_t(r.width) * r.height, 0);
+  for (size_t k = 0; k < n; ++k)
+    if (samples.id[k] != kNoHit) sc.pixelHit[k / spp] = 1;
+
+  // Separable: each sample's weight toward the pixel e ∈ [−m, m] pixels to its left/above is
+  // X(e − ½ + offset), stored at tap index e + m. The offsets are exact small numbers, so
+  // the weights do not depend on the tile.
+  const bool separable = filter.Separable();
+  if (separable) {
+    sc.wx.resize(n * taps);
+    sc.wy.resize(n * taps);
+    for (size_t k = 0; k < n; ++k) {
+      for (int e = -m; e <= m; ++e) {
+        sc.wx[k * taps + (e + m)] = filter.WeightX(float(e) - 0.5f + samples.x[k]);
+        sc.wy[k * taps + (e + m)] = filter.WeightY(float(e) - 0.5f + samples.y[k]);
+      }
+    }
+  }
+
   for (int py = y0; py < y1; ++py) {
     for (int px = x0; px < x1; ++px) {
+      float* out = image->Pixel(px, py);
+      bool any = false;
+      for (int qy = py - m; qy <= py + m && !any; ++qy)
+        for (int qx = px - m; qx <= px + m && !any; ++qx)
+          any = sc.pixelHit[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)] != 0;
+      if (!any) {
+        out[0] = out[1] = out[2] = out[3] = 0.0f;
+        continue;
+      }
       float sumW = 0.0f, sumA = 0.0f;
       glm::vec3 sumC(0.0f);
       for (int qy = py - m; qy <= py + m; ++qy) {
-        // Offset of the sample pixel's origin from this pixel's centre (exact small numbers,
-        // so the weight does not depend on the tile).
+        // Offset of the sample pixel's origin from this pixel's centre.
         const float ddy = float(qy - py) - 0.5f;
+        const int ey = qy - py + m;
         for (int qx = px - m; qx <= px + m; ++qx) {
           const float ddx = float(qx - px) - 0.5f;
+          const int ex = qx - px + m;
           size_t k = (size_t(qy - r.y0) * r.width + size_t(qx - r.x0)) * spp;
           for (int s = 0; s < spp; ++s, ++k) {
-            const float w = filter.Weight(ddx + samples.x[k], ddy + samples.y[k]);
+            const float w = separable ? sc.wx[k * taps + ex] * sc.wy[k * taps + ey]
+                                      : filter.Weight(ddx + samples.x[k], ddy + samples.y[k]);
+            // Branch-free: background samples weigh in Σw only (their colour is 0).
+            const float h = samples.id[k] != kNoHit ? w : 0.0f;
             sumW += w;
-            if (samples.id[k] != kNoHit) {
-              sumA += w;
-              sumC += w * colour[k];
-            }
+            sumA += h;
+            sumC += h * colour[k];
           }
         }
       }
-      float* out = image->Pixel(px, py);
       // Normalize by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1);
       // a negative-lobed filter whose weights cancel gives black.
       if (std::abs(sumW) > 1e-20f) {

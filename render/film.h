@@ -10,6 +10,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ class FilterTable {
   static bool Create(const std::string& name, float width, FilterTable* out, std::string* error);
 
   float Radius() const { return radius_; }
+  /// True when Weight(dx, dy) = WeightX(dx)·WeightY(dy) (OpenImageIO's separable filters).
+  bool Separable() const { return separable_; }
+  /// The 1-D factors of a separable filter; 0 outside (−radius, radius).
+  float WeightX(float dx) const { return Lookup1D(xTable_, dx); }
+  float WeightY(float dy) const { return Lookup1D(yTable_, dy); }
   /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
   int Margin() const { return margin_; }
   /// The (unnormalized) weight at offset (dx, dy) pixels from a pixel centre; 0 outside.
@@ -34,16 +40,32 @@ class FilterTable {
 
  private:
   static constexpr int kCellsPerPixel = 32;
+  static constexpr int kCells1DPerPixel = 256;
+  float Lookup1D(const std::vector<float>& t, float d) const {
+    const float f = (d + radius_) * kCells1DPerPixel;
+    if (!(f >= 0.0f && f < float(t.size()))) return 0.0f;
+    return t[size_t(int(f))];
+  }
+  bool separable_ = false;
+  std::vector<float> xTable_, yTable_;
   float radius_ = 0.5f;
   int margin_ = 0;
   int size_ = 0;  // cells per side
   std::vector<float> table_;
 };
 
+/// Reusable per-thread buffers of the resolve.
+struct FilmScratch {
+  std::vector<float> wx, wy;      // separable filters: each sample's 1-D weights per offset
+  std::vector<uint8_t> pixelHit;  // per sample pixel: any sample hit
+};
+
 /// Resolves image pixels [x0,x1)×[y0,y1) from `samples` (whose region must cover them plus
-/// the filter margin). `colour[k]` is sample k's un-premultiplied colour (ignored where
-/// samples.id[k] is kNoHit). Writes premultiplied RGBA into `image`.
+/// the filter margin). `colour[k]` is sample k's un-premultiplied colour (must be 0 where
+/// samples.id[k] is kNoHit, as ShadeSamples leaves it). Writes premultiplied RGBA into `image`.
+/// Pixels with no hit within the filter radius are written as 0 without filtering.
 void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& colour,
-                   const FilterTable& filter, int x0, int y0, int x1, int y1, Image* image);
+                   const FilterTable& filter, int x0, int y0, int x1, int y1, FilmScratch& scratch,
+                   Image* image);
 
 }  // namespace patchlight

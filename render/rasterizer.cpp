@@ -2,6 +2,7 @@
 #include "render/rasterizer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -33,17 +34,25 @@ constexpr float kInsideSlack = 2e-4f;
 
 }  // namespace
 
-glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed) {
+// The pixel's part of the sample hash: (seed, px, py) mixed once per pixel.
+inline uint32_t PixelHash(int px, int py, uint32_t seed) {
   uint32_t h = Mix(seed ^ 0x9e3779b9u);
   h = Mix(h ^ uint32_t(px));
-  h = Mix(h ^ uint32_t(py));
-  h = Mix(h ^ uint32_t(s));
-  const float jx = UnitFloat(h), jy = UnitFloat(Mix(h ^ 0x85ebca6bu));
+  return Mix(h ^ uint32_t(py));
+}
+
+inline glm::vec2 OffsetFromPixelHash(uint32_t pixelHash, int s, int strata) {
+  const uint32_t h = Mix(pixelHash ^ uint32_t(s) * 0x85ebca6bu);
+  const float jx = UnitFloat(h), jy = UnitFloat(Mix(h ^ 0xc2b2ae35u));
   const float inv = 1.0f / float(strata);
   const float ox = (float(s % strata) + jx) * inv, oy = (float(s / strata) + jy) * inv;
   // (k + j)/n can round up to 1 in float; keep the sample inside its pixel.
   constexpr float kBelowOne = 1.0f - std::numeric_limits<float>::epsilon() / 2;
   return {std::min(ox, kBelowOne), std::min(oy, kBelowOne)};
+}
+
+glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed) {
+  return OffsetFromPixelHash(PixelHash(px, py, seed), s, strata);
 }
 
 void TileSamples::Reset(const SampleRegion& r, uint32_t seed) {
@@ -59,8 +68,9 @@ void TileSamples::Reset(const SampleRegion& r, uint32_t seed) {
   size_t k = 0;
   for (int j = 0; j < r.height; ++j) {
     for (int i = 0; i < r.width; ++i) {
+      const uint32_t ph = PixelHash(r.x0 + i, r.y0 + j, seed);
       for (int s = 0; s < spp; ++s, ++k) {
-        const glm::vec2 o = SampleOffset(r.x0 + i, r.y0 + j, s, r.strata, seed);
+        const glm::vec2 o = OffsetFromPixelHash(ph, s, r.strata);
         x[k] = o.x;
         y[k] = o.y;
       }
@@ -113,26 +123,57 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
       const float dzB = B.z - A.z, dzC = C.z - A.z;
       const float duB = B.u - A.u, duC = C.u - A.u;
       const float dvB = B.v - A.v, dvC = C.v - A.v;
+      // Per pixel, the largest value each barycentric takes over the pixel's square: a linear
+      // function peaks at a corner, at offset (max(0,∂x), max(0,∂y)) from the pixel origin.
+      // A pixel where one of them stays below −slack holds no covered sample.
+      const float bMax = std::max(bA, 0.0f) + std::max(bB, 0.0f);
+      const float cMax = std::max(cA, 0.0f) + std::max(cB, 0.0f);
+      const float aMax = std::max(-(bA + cA), 0.0f) + std::max(-(bB + cB), 0.0f);
       for (int j = j0; j <= j1; ++j) {
         // Pixel origin minus A: exact (Sterbenz) for the nearby values that occur here.
         const float pdy = float(r.y0 + j) - A.y;
         size_t k = (size_t(j) * r.width + i0) * spp;
         for (int i = i0; i <= i1; ++i) {
           const float pdx = float(r.x0 + i) - A.x;
-          for (int s = 0; s < spp; ++s, ++k) {
-            const float dx = pdx + ox[k], dy = pdy + oy[k];
-            const float wB = bA * dx + bB * dy;
-            const float wC = cA * dx + cB * dy;
-            const float wA = 1.0f - wB - wC;
-            if (wA < -kInsideSlack || wB < -kInsideSlack || wC < -kInsideSlack) continue;
-            const float z = A.z + wB * dzB + wC * dzC;
-            if (!(z < sd[k])) continue;
-            sd[k] = z;
-            sid[k] = id;
-            // The slack lets (u,v) stray a hair outside the domain; Evaluate clamps it back.
-            su[k] = A.u + wB * duB + wC * duC;
-            sv[k] = A.v + wB * dvB + wC * dvC;
+          {
+            const float wB0 = bA * pdx + bB * pdy, wC0 = cA * pdx + cB * pdy;
+            if (wB0 + bMax < -kInsideSlack || wC0 + cMax < -kInsideSlack ||
+                1.0f - wB0 - wC0 + aMax < -kInsideSlack) {
+              k += spp;
+              continue;
+            }
           }
+          // Two passes per block of ≤ 64 samples: a branch-free pass computes which samples are
+          // inside and nearer (a bit mask), then only those are written.
+          for (int s0 = 0; s0 < spp; s0 += 64) {
+            const int count = std::min(64, spp - s0);
+            const size_t kb = k + size_t(s0);
+            uint64_t mask = 0;
+            for (int s = 0; s < count; ++s) {
+              const float dx = pdx + ox[kb + s], dy = pdy + oy[kb + s];
+              const float wB = bA * dx + bB * dy;
+              const float wC = cA * dx + cB * dy;
+              const float wA = 1.0f - wB - wC;
+              const float z = A.z + wB * dzB + wC * dzC;
+              const bool in = (wA >= -kInsideSlack) & (wB >= -kInsideSlack) &
+                              (wC >= -kInsideSlack) & (z < sd[kb + s]);
+              mask |= uint64_t(in) << s;
+            }
+            while (mask) {
+              const int s = std::countr_zero(mask);
+              mask &= mask - 1;
+              const size_t q = kb + size_t(s);
+              const float dx = pdx + ox[q], dy = pdy + oy[q];
+              const float wB = bA * dx + bB * dy;
+              const float wC = cA * dx + cB * dy;
+              sd[q] = A.z + wB * dzB + wC * dzC;
+              sid[q] = id;
+              // The slack lets (u,v) stray a hair outside the domain; Evaluate clamps it back.
+              su[q] = A.u + wB * duB + wC * duC;
+              sv[q] = A.v + wB * dvB + wC * dvC;
+            }
+          }
+          k += spp;
         }
       }
     }

@@ -77,6 +77,7 @@ Bounds3 WorldBounds(const Scene& scene) {
 struct TileWorkspace {
   TileSamples samples;
   ShadingScratch scratch;
+  FilmScratch film;
   std::vector<glm::vec3> colour;
   std::vector<const DicedPatch*> patches;
   double raster = 0.0, shade = 0.0, filter = 0.0;
@@ -231,7 +232,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         ws.shaded += ShadeSamples(ws.samples, ws.patches, setup, ws.scratch, ws.colour, x0, y0, x1,
                                   y1, &ws.minDepth, &ws.maxDepth);
         const Clock::time_point c = Clock::now();
-        ResolvePixels(ws.samples, ws.colour, filter, x0, y0, x1, y1, &image);
+        ResolvePixels(ws.samples, ws.colour, filter, x0, y0, x1, y1, ws.film, &image);
         const Clock::time_point d = Clock::now();
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);

@@ -89,7 +89,7 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
                      const ShadingSetup& setup, ShadingScratch& sc, std::vector<glm::vec3>& colour,
                      int x0, int y0, int x1, int y1, float* minDepth, float* maxDepth) {
   const size_t n = samples.id.size();
-  colour.resize(n);
+  colour.assign(n, glm::vec3(0.0f));  // background stays 0 (the film relies on it)
   const size_t numPatches = patches.size();
 
   // Counting sort of the hit samples by patch: start[p] .. start[p+1] in `order`.

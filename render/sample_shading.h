@@ -44,7 +44,7 @@ struct ShadingScratch {
   std::vector<SurfaceSample> eval;
 };
 
-/// Colours every hit sample of `samples` (un-premultiplied; kNoHit samples untouched).
+/// Colours every hit sample of `samples` (un-premultiplied; kNoHit samples get 0).
 /// `patches[id]` is the diced patch a sample's id names. In Depth mode the colour is the raw
 /// depth (normalized by the caller over the whole image) and [*minDepth, *maxDepth] is widened
 /// to the hit depths of samples inside pixels [x0,x1)×[y0,y1). Returns the samples shaded.
