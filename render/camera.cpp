@@ -103,17 +103,19 @@ std::vector<Light> DefaultLights(const CameraDesc& camera, const Bounds3& bounds
   const glm::dvec3 right = glm::normalize(glm::cross(-toEye, up));
   const glm::dvec3 camUp = glm::cross(right, -toEye);
 
-  // Key: a point light up and to the left of the camera, a bit nearer the model, so the
-  // highlight lands on the upper-left of the surfaces facing the viewer.
+  // Key: a point light well up and to the left of the camera, so the forms read from their
+  // shading gradient and the specular highlight sits on the upper left of surfaces facing the
+  // viewer instead of in their middle.
   Light key;
   key.type = LightType::Point;
-  key.position = glm::vec3(target + distance * (0.8 * toEye - 0.6 * right + 0.7 * camUp));
-  key.intensity = glm::vec3(0.9f);
-  // Fill: a dim, slightly cool directional light from the lower right of the camera.
+  key.position = glm::vec3(target + distance * (0.7 * toEye - 0.9 * right + 1.0 * camUp));
+  key.intensity = glm::vec3(0.85f);
+  // Fill: a dim, slightly cool directional light from the right and a little below, so the
+  // side turned away from the key is not black.
   Light fill;
   fill.type = LightType::Directional;
-  fill.direction = glm::vec3(glm::normalize(-(0.6 * toEye + 0.8 * right - 0.3 * camUp)));
-  fill.intensity = glm::vec3(0.22f, 0.25f, 0.3f);
+  fill.direction = glm::vec3(glm::normalize(-(0.5 * toEye + 0.9 * right - 0.3 * camUp)));
+  fill.intensity = glm::vec3(0.16f, 0.18f, 0.22f);
   return {key, fill};
 }
 
