@@ -27,6 +27,9 @@ using BfrSurface = Bfr::Surface<double>;
 // Bfr's approximation levels are 4-bit refinement depths like Far's adaptive isolation.
 constexpr int kMaxApproxLevel = 10;
 
+// EvaluatePoint's sub-face argument for "the face's own (u,v)".
+constexpr int kWholeFace = -1;
+
 Sdc::SchemeType ToSdc(SubdivisionScheme scheme) {
   switch (scheme) {
     case SubdivisionScheme::Loop:
@@ -98,8 +101,9 @@ struct FaceRecord {
   BfrSurface surface;
   std::size_t pointOffset = 0;  // index of the first patch point's x in Impl::patchPoints
   int firstPatch = 0;
-  int numPatches = 0;  // 0 hole, 1 single patch, N sub-faces
-  Bounds3 bounds;      // of all patch points
+  int numPatches = 0;      // 0 hole, 1 single patch, N sub-faces, 4 quadrants
+  bool quadrants = false;  // a quad split at u = ½, v = ½ (mixed meshes, see Create)
+  Bounds3 bounds;          // of all patch points
   double lengthScale = 1.0;
 };
 
@@ -111,8 +115,9 @@ struct SubdivisionSurface::Impl {
   PatchDomain domain = PatchDomain::Quad;  // Triangle for Loop, Quad otherwise
   SubdivisionInfo info;
 
-  // Evaluates face `f` at sub-face coordinates `st` (already in [0,1]² or the unit triangle),
-  // derivatives with respect to `st`. For a face without sub-faces `subFace` is ignored.
+  // Evaluates patch `subFace` of face `f` at patch coordinates `st` (already in [0,1]² or the
+  // unit triangle), derivatives with respect to `st`. subFace = kWholeFace evaluates a face
+  // without Bfr sub-faces at its own (u,v) = st.
   void EvaluatePoint(const FaceRecord& f, int subFace, glm::dvec2 st, SurfaceSample& s,
                      SecondDerivatives* second) const {
     const Bfr::Parameterization param = f.surface.GetParameterization();
@@ -123,6 +128,12 @@ struct SubdivisionSurface::Impl {
       const double sub[2] = {st.x, st.y};
       param.ConvertNormalizedSubFaceToCoord(subFace, sub, uv);
       scale = 0.5;
+    } else if (f.quadrants && subFace != kWholeFace) {
+      // Quadrant k at face corner k: (u,v) = corner origin + ½(s,t), so d/ds = ½ d/du.
+      static constexpr double kOrigin[4][2] = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
+      uv[0] = kOrigin[subFace][0] + 0.5 * st.x;
+      uv[1] = kOrigin[subFace][1] + 0.5 * st.y;
+      scale = 0.5;
     }
     const BfrSurface::PointDescriptor desc(3);
     const double* points = patchPoints.data() + f.pointOffset;
@@ -132,6 +143,7 @@ struct SubdivisionSurface::Impl {
     s.P = glm::dvec3(P[0], P[1], P[2]);
     s.dPdu = scale * glm::dvec3(Du[0], Du[1], Du[2]);
     s.dPdv = scale * glm::dvec3(Dv[0], Dv[1], Dv[2]);
+    const bool tri = param.GetType() == Bfr::Parameterization::TRI;
     // Second derivatives only when asked for or when the normal rule needs them.
     if (second != nullptr || IsDegenerate(s.dPdu, s.dPdv, f.lengthScale)) {
       f.surface.Evaluate(uv, points, desc, P, Du, Dv, Duu, Duv, Dvv);
@@ -139,11 +151,45 @@ struct SubdivisionSurface::Impl {
       d2.d2Pduu = scale2 * glm::dvec3(Duu[0], Duu[1], Duu[2]);
       d2.d2Pduv = scale2 * glm::dvec3(Duv[0], Duv[1], Duv[2]);
       d2.d2Pdvv = scale2 * glm::dvec3(Dvv[0], Dvv[1], Dvv[2]);
+      if (tri && !f.surface.IsRegular()) FixRotatedTriangleSign(f, uv, s, d2);
       if (second != nullptr) *second = d2;
     }
-    const PatchDomain dom =
-        param.GetType() == Bfr::Parameterization::TRI ? PatchDomain::Triangle : PatchDomain::Quad;
-    ComputeNormal(st, dom, s, d2, f.lengthScale);
+    ComputeNormal(st, tri ? PatchDomain::Triangle : PatchDomain::Quad, s, d2, f.lengthScale);
+  }
+
+  // OpenSubdiv 3.5 negates second derivatives inside the "rotated" (middle) sub-triangles of a
+  // Loop patch tree: Far's EvaluatePatchBasis scales them by derivSign·(derivSign·2^depth)²
+  // where the sign belongs only to first derivatives. Which sub-triangle a point falls in is
+  // private to Bfr, so the sign is recovered here from a one-sided difference of the (correct)
+  // first derivatives along a step h into the triangle: Duu·ΔDu/h + Duv·ΔDv/h < 0 means
+  // negated. Only the sign is taken from the difference; the values stay Bfr's exact ones.
+  void FixRotatedTriangleSign(const FaceRecord& f, const double uv[2], const SurfaceSample& s,
+                              SecondDerivatives& d2) const {
+    // Triangles are never split, so patch and Bfr coordinates (and derivatives) coincide.
+    constexpr double h = 1e-4;
+    // Step +u where there is room, else −u, else −v (only the corner (0,1) needs that).
+    const bool alongU = uv[0] + uv[1] + h <= 1.0 || uv[0] >= h;
+    double step[2] = {uv[0], uv[1]};
+    double sign = 1.0;
+    if (alongU) {
+      sign = uv[0] + uv[1] + h <= 1.0 ? 1.0 : -1.0;
+      step[0] += sign * h;
+    } else {
+      sign = -1.0;
+      step[1] -= h;
+    }
+    const BfrSurface::PointDescriptor desc(3);
+    double P[3], Du[3], Dv[3];
+    f.surface.Evaluate(step, patchPoints.data() + f.pointOffset, desc, P, Du, Dv);
+    const glm::dvec3 dDu = sign * (glm::dvec3(Du[0], Du[1], Du[2]) - s.dPdu);
+    const glm::dvec3 dDv = sign * (glm::dvec3(Dv[0], Dv[1], Dv[2]) - s.dPdv);
+    const double agreement = alongU ? glm::dot(d2.d2Pduu, dDu) + glm::dot(d2.d2Pduv, dDv)
+                                    : glm::dot(d2.d2Pduv, dDu) + glm::dot(d2.d2Pdvv, dDv);
+    if (agreement < 0.0) {
+      d2.d2Pduu = -d2.d2Pduu;
+      d2.d2Pduv = -d2.d2Pduv;
+      d2.d2Pdvv = -d2.d2Pdvv;
+    }
   }
 };
 
@@ -237,7 +283,6 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   SubdivisionInfo& info = impl->info;
   for (int f = 0; f < cage.NumFaces(); ++f) {
     FaceRecord& rec = impl->faces[f];
-    rec.firstPatch = static_cast<int>(impl->patchFaces.size());
     if (!factory.InitVertexSurface(f, &rec.surface)) continue;  // a hole, or no limit surface
     const int numPoints = rec.surface.GetNumPatchPoints();
     rec.pointOffset = impl->patchPoints.size();
@@ -251,8 +296,24 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
     rec.lengthScale = diagonal > 0.0 && std::isfinite(diagonal) ? diagonal : 1.0;
     const Bfr::Parameterization param = rec.surface.GetParameterization();
     rec.numPatches = param.HasSubFaces() ? param.GetFaceSize() : 1;
-    for (int s = 0; s < rec.numPatches; ++s) impl->patchFaces.push_back({f, s});
     if (!rec.surface.IsRegular()) ++info.irregularFaces;
+  }
+
+  // Patches. A sub-face's edges on the face boundary are half cage edges, so a quad next to an
+  // N-gon would meet two patch edges with one of its own: a T-junction that the renderer's
+  // per-edge rates (each edge rated from its own geometry) cannot stitch. So in a mesh with
+  // any sub-faced face, every quad is split into four quadrants too, and every patch edge is
+  // again shared by exactly two patches. All-quad and Loop meshes keep one patch per face.
+  const bool anySubFaces = std::any_of(impl->faces.begin(), impl->faces.end(),
+                                       [](const FaceRecord& r) { return r.numPatches > 1; });
+  for (int f = 0; f < cage.NumFaces(); ++f) {
+    FaceRecord& rec = impl->faces[f];
+    rec.firstPatch = static_cast<int>(impl->patchFaces.size());
+    if (anySubFaces && rec.numPatches == 1) {
+      rec.quadrants = true;
+      rec.numPatches = 4;
+    }
+    for (int s = 0; s < rec.numPatches; ++s) impl->patchFaces.push_back({f, s});
   }
 
   // Counts for `patchlight info`, from the base level of the refiner.
@@ -342,7 +403,7 @@ void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
     }
     const Bfr::Parameterization param = rec.surface.GetParameterization();
     if (!param.HasSubFaces()) {
-      impl_->EvaluatePoint(rec, 0, ClampToDomain(uv[k], impl_->domain), out[k], d2);
+      impl_->EvaluatePoint(rec, kWholeFace, ClampToDomain(uv[k], impl_->domain), out[k], d2);
       continue;
     }
     // Tiled (u,v): pick the sub-face (Bfr clamps the tile), then clamp within it. The tiling

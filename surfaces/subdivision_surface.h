@@ -12,6 +12,12 @@
 //    its own Quad-domain patch over Bfr's *normalized* sub-face coordinates: sub-face k has
 //    corners (0,0) = face vertex k, (1,0) = midpoint of edge k (vertex k → k+1), (1,1) = the
 //    face centre, (0,1) = midpoint of edge k−1. Holes produce no patches.
+//  - Conforming patch edges: in a mesh that has any such N-gon, every quad face is split into
+//    four quadrant patches as well (quadrant k at face corner k, over the face's (u,v) halved:
+//    0 = [0,½]², 1 = [½,1]×[0,½], 2 = [½,1]², 3 = [0,½]×[½,1], same orientation as the face).
+//    Then every patch edge is shared by exactly two patches (or lies on the boundary), which
+//    is what a dicer that rates each edge from its own geometry needs to be crack-free.
+//    All-quad meshes and Loop meshes keep one patch per face.
 //  - Orientation: N = normalize(dPdu × dPdv), which for OpenSubdiv's counter-clockwise faces
 //    points out of a closed shape. Degenerate points get the shared rule of surfaces/normal.h
 //    from Bfr's second derivatives.
@@ -20,6 +26,14 @@
 //  - Irregular faces are Bfr's approximation at the approximation levels of
 //    SubdivisionOptions (Bfr's defaults: smooth 2, sharp 6); regular faces are exact bicubic
 //    B-spline (Catmull-Clark) or quartic box-spline (Loop) patches.
+//  - Derivatives are Bfr's. Inside the Gregory patches that cap extraordinary corners (the
+//    1/2^level corner square of an irregular face) OpenSubdiv differentiates with the rational
+//    interior weights held fixed (Far's patchBasis.cpp: "the approximation ... has proved
+//    adequate"), so there dPdu, dPdv and hence N differ from the exact derivatives of the
+//    evaluated P by ~1% (measured 0.7% on catmark_cube, 1.3% on loop_icosahedron); elsewhere
+//    they are exact.
+//  - Second derivatives are Bfr's, except that OpenSubdiv 3.5 returns them negated inside the
+//    middle ("rotated") sub-triangles of a Loop patch tree; that sign is corrected here.
 //  - Threading: every face's Bfr::Surface and its patch points are built once, in the
 //    constructor; Evaluate only reads them, so any number of threads may evaluate at once.
 //  - OpenSubdiv types stay in subdivision_surface.cpp.
@@ -74,7 +88,7 @@ struct SubdivisionInfo {
 /// Which part of a base face a patch covers.
 struct SubdivisionPatchFace {
   int face = 0;     ///< base face (cage face index)
-  int subFace = 0;  ///< Bfr sub-face (0 for a face that is a single patch)
+  int subFace = 0;  ///< Bfr sub-face, or quadrant of a split quad; 0 for a single-patch face
 };
 
 /// A subdivision limit surface as a PatchSet.
@@ -100,7 +114,8 @@ class SubdivisionSurface final : public PatchSet {
   /// The patch of (face, subFace), or −1 for a hole or a sub-face that does not exist.
   int FacePatch(int face, int subFace = 0) const;
   int NumFaces() const;
-  /// Patches of a face: 0 (hole), 1 (quad, Loop triangle) or the face size (sub-faces).
+  /// Patches of a face: 0 (hole), 1 (quad, Loop triangle), the face size (sub-faces) or 4
+  /// (a quad split into quadrants in a mesh with N-gons).
   int NumFacePatches(int face) const;
 
   /// Evaluates base face `face` in Bfr's parameterization of the whole face: for a quad u along
