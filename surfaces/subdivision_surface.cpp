@@ -388,6 +388,12 @@ int SubdivisionSurface::NumFacePatches(int face) const {
   return impl_->faces[face].numPatches;
 }
 
+bool SubdivisionSurface::FaceHasSubFaces(int face) const {
+  assert(face >= 0 && face < NumFaces());
+  const FaceRecord& rec = impl_->faces[face];
+  return rec.numPatches > 0 && rec.surface.GetParameterization().HasSubFaces();
+}
+
 void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
                                       std::span<SurfaceSample> out,
                                       std::span<SecondDerivatives> second) const {

@@ -118,6 +118,11 @@ class SubdivisionSurface final : public PatchSet {
   /// (a quad split into quadrants in a mesh with N-gons).
   int NumFacePatches(int face) const;
 
+  /// True when EvaluateFace takes Bfr's tiled QUAD_SUBFACES coordinates for this face (an
+  /// N-gon under Catmull-Clark or bilinear); false for quads and Loop triangles, whose (u,v)
+  /// is the unit square or triangle even when the quad is split into quadrant patches.
+  bool FaceHasSubFaces(int face) const;
+
   /// Evaluates base face `face` in Bfr's parameterization of the whole face: for a quad u along
   /// the edge from its first to its second vertex and v from the first to its last; for a Loop
   /// triangle the unit triangle; for an N-gon the tiled (u,v) of QUAD_SUBFACES (sub-face k over

@@ -635,6 +635,8 @@ TEST(SubdivisionSurface, PentagonsAreFiveSubFacePatches) {
       EXPECT_LT(glm::length(s->EvaluateOne(s->FacePatch(f, k), {1, 1}).P - centre), 1e-13);
   }
   EXPECT_EQ(s->FacePatch(0, 5), -1);
+  EXPECT_TRUE(s->FaceHasSubFaces(0));
+  EXPECT_FALSE(s->FaceHasSubFaces(2));
   EXPECT_EQ(s->NumFacePatches(2), 4);
   EXPECT_EQ(s->FacePatch(2, 4), -1);
   // Quadrant k of a quad is the face's (u,v) halved toward corner k.
