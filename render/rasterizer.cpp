@@ -64,6 +64,9 @@ void TileSamples::Reset(const SampleRegion& r, uint32_t seed) {
   id.assign(n, kNoHit);
   u.resize(n);
   v.resize(n);
+  tri.resize(n);
+  b1.resize(n);
+  b2.resize(n);
   const int spp = r.SamplesPerPixel();
   size_t k = 0;
   for (int j = 0; j < r.height; ++j) {
@@ -90,6 +93,9 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
   uint32_t* const sid = ts.id.data();
   float* const su = ts.u.data();
   float* const sv = ts.v.data();
+  uint32_t* const stri = ts.tri.data();
+  float* const sb1 = ts.b1.data();
+  float* const sb2 = ts.b2.data();
 
   for (const MicropolygonChunk& c : patch.chunks) {
     if (c.x1 < fx0 || c.y1 < fy0 || c.x0 >= fx1 || c.y0 >= fy1) continue;
@@ -171,6 +177,9 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
               // The slack lets (u,v) stray a hair outside the domain; Evaluate clamps it back.
               su[q] = A.u + wB * duB + wC * duC;
               sv[q] = A.v + wB * dvB + wC * dvC;
+              stri[q] = t;
+              sb1[q] = wB;
+              sb2[q] = wC;
             }
           }
           k += spp;

@@ -39,6 +39,11 @@ struct TileSamples {
   std::vector<float> depth;  ///< nearest depth so far (+∞ when empty)
   std::vector<uint32_t> id;  ///< caller's patch index (the tile's list), or kNoHit
   std::vector<float> u, v;   ///< patch parameters of the visible point
+  /// The visible micropolygon (index into DicedPatch::triangles) and the sample's barycentric
+  /// weights of its 2nd and 3rd vertices, for the modes that shade the mesh (facet, Gouraud,
+  /// mesh-normal Phong, wireframe).
+  std::vector<uint32_t> tri;
+  std::vector<float> b1, b2;
 
   /// Sizes the buffers for `region` (reusing capacity), places the samples, clears the hits.
   void Reset(const SampleRegion& region, uint32_t seed);

@@ -151,6 +151,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
       glm::length(camDesc.eye - bounds.Center()) + glm::length(bounds.Diagonal());
   dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);
   const float nearDepth = float(dice.nearDepth);
+  dice.keepWorld = ModeShadesMesh(options.mode);
 
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   stats.threads = arena.max_concurrency();
@@ -173,6 +174,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         const SceneObject& obj = scene.objects[refs[i].object];
         kept[i] = DicePatch(*obj.surface, refs[i].object, refs[i].patch, obj.worldFromObject,
                             camera, dice, &diced[i]);
+        if (kept[i] && dice.keepWorld) PrepareMeshData(diced[i], setup);
       }
     });
   });

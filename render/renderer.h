@@ -12,7 +12,7 @@
 // the output image scale with the whole frame.
 //
 // Error contract: Render returns an empty Image (width 0) and sets *error to one line for
-// impossible options (size, samples, shading rate, an unknown filter, a mode not implemented)
+// impossible options (size, samples, shading rate, an unknown filter or render mode)
 // or an invalid scene (an object without a surface, a material index out of range).
 #pragma once
 

@@ -5,6 +5,7 @@
 #include <glm/matrix.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace patchlight {
@@ -45,6 +46,85 @@ glm::vec3 Sanitize(glm::vec3 c) {
   return c;
 }
 
+// Interpolates per-vertex values of micropolygon t at barycentrics (b1, b2) of vertices 1, 2.
+template <typename T>
+T Interpolate(const std::vector<T>& values, const std::array<uint32_t, 3>& t, float b1, float b2) {
+  const T& a = values[t[0]];
+  return a + b1 * (values[t[1]] - a) + b2 * (values[t[2]] - a);
+}
+
+// Wireframe: the fraction of a pixel from the nearest isoline k/kIsolines of a parameter whose
+// screen gradient is `grad`, and whether that isoline is a patch boundary (k = 0 or kIsolines).
+constexpr int kIsolines = 4;
+constexpr float kLineHalfWidth = 0.6f;  // pixels
+float IsolineDistance(float t, glm::vec2 grad, bool* boundary) {
+  const float scaled = t * kIsolines;
+  const float nearest = std::round(scaled);
+  *boundary = nearest <= 0.0f || nearest >= float(kIsolines);
+  const float g = glm::length(grad);
+  return g > 0.0f ? std::abs(scaled - nearest) / kIsolines / g : 1e30f;
+}
+
+// The mesh modes: the micropolygon, not the surface, decides the shading.
+void ShadeMeshGroup(const TileSamples& samples, const DicedPatch& dp, const SceneObject& obj,
+                    const Material& mat, const ShadingSetup& setup, std::span<const uint32_t> order,
+                    std::vector<glm::vec3>& colour) {
+  const Camera& camera = *setup.camera;
+  for (const uint32_t k : order) {
+    const auto& t = dp.triangles[samples.tri[k]];
+    const float b1 = samples.b1[k], b2 = samples.b2[k];
+    switch (setup.mode) {
+      case RenderMode::Gouraud:
+        colour[k] = Interpolate(dp.vertexData, t, b1, b2);
+        break;
+      case RenderMode::Facet:
+      case RenderMode::PhongMesh: {
+        const glm::vec3 P = Interpolate(dp.worldP, t, b1, b2);
+        const glm::vec3 V = glm::vec3(camera.ToEye(glm::dvec3(P)));
+        // Facet: the micropolygon's own normal (its vertices are counter-clockwise in (u,v),
+        // so the cross product has the patch's orientation). Mesh Phong: interpolated vertex
+        // normals, renormalized.
+        glm::vec3 N =
+            setup.mode == RenderMode::Facet
+                ? glm::cross(dp.worldP[t[1]] - dp.worldP[t[0]], dp.worldP[t[2]] - dp.worldP[t[0]])
+                : Interpolate(dp.vertexData, t, b1, b2);
+        const float len = glm::length(N);
+        N = len > 0.0f && std::isfinite(len) ? N / len : V;
+        if (obj.flipNormals) N = -N;
+        if (glm::dot(N, V) < 0.0f) N = -N;
+        colour[k] = Sanitize(Shade(ShadingPoint{P, N, V}, mat, setup.lights, setup.scene->ambient));
+        break;
+      }
+      default: {
+        // Wireframe (hidden-line): bright patch boundaries, grey isolines at k/4 in u and v,
+        // a dark fill; line width in pixels from the micropolygon's screen-space (u,v)
+        // gradient: distance = |t − k/4| / |∇t|.
+        const DicedVertex& A = dp.vertices[t[0]];
+        const DicedVertex& B = dp.vertices[t[1]];
+        const DicedVertex& C = dp.vertices[t[2]];
+        const float bx = B.x - A.x, by = B.y - A.y, cx = C.x - A.x, cy = C.y - A.y;
+        const float area2 = bx * cy - cx * by;
+        glm::vec3 c = 0.1f * mat.color;
+        if (std::abs(area2) > 1e-12f) {
+          const glm::vec2 gB(cy / area2, -cx / area2), gC(-by / area2, bx / area2);
+          const glm::vec2 gu = (B.u - A.u) * gB + (C.u - A.u) * gC;
+          const glm::vec2 gv = (B.v - A.v) * gB + (C.v - A.v) * gC;
+          bool boundU = false, boundV = false;
+          const float du = IsolineDistance(samples.u[k], gu, &boundU);
+          const float dv = IsolineDistance(samples.v[k], gv, &boundV);
+          if ((du < kLineHalfWidth && boundU) || (dv < kLineHalfWidth && boundV)) {
+            c = glm::vec3(1.0f);
+          } else if (du < kLineHalfWidth || dv < kLineHalfWidth) {
+            c = glm::vec3(0.45f);
+          }
+        }
+        colour[k] = c;
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ShadingSetup MakeShadingSetup(const Scene& scene, const Camera& camera, RenderMode mode,
@@ -67,22 +147,52 @@ bool ShadingModeSupported(RenderMode mode, std::string* error) {
     case RenderMode::UV:
     case RenderMode::Depth:
     case RenderMode::Patch:
-      return true;
     case RenderMode::PhongMesh:
     case RenderMode::Gouraud:
     case RenderMode::Facet:
     case RenderMode::Wireframe:
-      break;
+      return true;
   }
-  if (error) {
-    const char* name = mode == RenderMode::PhongMesh ? "phong-mesh"
-                       : mode == RenderMode::Gouraud ? "gouraud"
-                       : mode == RenderMode::Facet   ? "facet"
-                                                     : "wireframe";
-    *error = std::string("render mode '") + name +
-             "' is not implemented yet (available: phong, flat, normals, uv, depth, patch)";
-  }
+  if (error) *error = "unknown render mode " + std::to_string(int(mode));
   return false;
+}
+
+bool ModeShadesMesh(RenderMode mode) {
+  return mode == RenderMode::PhongMesh || mode == RenderMode::Gouraud || mode == RenderMode::Facet;
+}
+
+void PrepareMeshData(DicedPatch& dp, const ShadingSetup& setup) {
+  const RenderMode mode = setup.mode;
+  if (mode != RenderMode::PhongMesh && mode != RenderMode::Gouraud) return;
+  const SceneObject& obj = setup.scene->objects[dp.object];
+  const size_t n = dp.worldP.size();
+  dp.vertexData.assign(n, glm::vec3(0.0f));
+  if (mode == RenderMode::PhongMesh) {
+    // Mesh-derived vertex normals: the area-weighted mean of the incident micropolygons'
+    // face normals, Σ (P1 − P0) × (P2 − P0), within this patch's grid.
+    for (const auto& t : dp.triangles) {
+      const glm::vec3 fn =
+          glm::cross(dp.worldP[t[1]] - dp.worldP[t[0]], dp.worldP[t[2]] - dp.worldP[t[0]]);
+      for (uint32_t i : t) dp.vertexData[i] += fn;
+    }
+    for (size_t k = 0; k < n; ++k) {
+      const float len = glm::length(dp.vertexData[k]);
+      dp.vertexData[k] = len > 0.0f && std::isfinite(len) ? dp.vertexData[k] / len : dp.worldN[k];
+    }
+    return;
+  }
+  // Gouraud: light each grid vertex with its exact normal, two-sided toward the eye.
+  const Material& mat = setup.scene->materials[obj.material];
+  for (size_t k = 0; k < n; ++k) {
+    const glm::vec3 P = dp.worldP[k];
+    const glm::vec3 V = glm::vec3(setup.camera->ToEye(glm::dvec3(P)));
+    glm::vec3 N = dp.worldN[k];
+    if (N == glm::vec3(0.0f)) N = V;
+    if (obj.flipNormals) N = -N;
+    if (glm::dot(N, V) < 0.0f) N = -N;
+    dp.vertexData[k] =
+        Sanitize(Shade(ShadingPoint{P, N, V}, mat, setup.lights, setup.scene->ambient));
+  }
 }
 
 int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* const> patches,
@@ -107,6 +217,7 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
   const Scene& scene = *setup.scene;
   const Camera& camera = *setup.camera;
   const bool needsGeometry = setup.mode == RenderMode::Phong || setup.mode == RenderMode::Normals;
+  const bool meshMode = ModeShadesMesh(setup.mode) || setup.mode == RenderMode::Wireframe;
 
   for (size_t p = 0; p < numPatches; ++p) {
     const uint32_t b = sc.start[p], e = sc.start[p + 1];
@@ -116,6 +227,10 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
     const Material& mat = scene.materials[obj.material];
     const uint32_t count = e - b;
 
+    if (meshMode) {
+      ShadeMeshGroup(samples, dp, obj, mat, setup, std::span(sc.order).subspan(b, count), colour);
+      continue;
+    }
     if (!needsGeometry) {
       const glm::vec3 patchColour = PatchColour(dp.object, dp.patch);
       for (uint32_t i = b; i < e; ++i) {

@@ -4,6 +4,10 @@
 // the inverse transpose of worldFromObject, flipped for SceneObject::flipNormals, and turned
 // toward the viewer (two-sided lighting) before Shade().
 //
+// The mesh modes (facet, Gouraud, mesh-normal Phong) shade the diced micropolygons instead,
+// from per-vertex data kept by the dicer; wireframe draws patch boundaries and isolines u, v =
+// k/4 over a dark fill, hidden-line (only what the depth test kept).
+//
 // Where a surface has no normal (normalDefined false, a cone apex: measure zero) the sample is
 // lit as if it faced the viewer (N = V), so it is never black by accident and never NaN.
 #pragma once
@@ -36,6 +40,13 @@ ShadingSetup MakeShadingSetup(const Scene& scene, const Camera& camera, RenderMo
 
 /// True for the modes the pass implements; otherwise false and a one-line message.
 bool ShadingModeSupported(RenderMode mode, std::string* error);
+
+/// Facet, Gouraud and mesh-normal Phong shade the diced mesh: they need DiceOptions::keepWorld.
+bool ModeShadesMesh(RenderMode mode);
+
+/// Per-vertex data of the mesh modes, once per diced patch (needs worldP/worldN): Gouraud's
+/// vertex colours (lit with the exact normal), mesh Phong's area-weighted vertex normals.
+void PrepareMeshData(DicedPatch& patch, const ShadingSetup& setup);
 
 /// Reusable per-thread buffers (no allocation per sample).
 struct ShadingScratch {

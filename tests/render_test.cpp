@@ -202,7 +202,9 @@ TEST(RenderTest, DataViewsAreFiniteAndBounded) {
       ASSERT_LE(a, 1.0f + 1e-6f);
       for (int c = 0; c < 3; ++c) {
         ASSERT_TRUE(std::isfinite(img.rgba[i + c]));
-        if (mode != RenderMode::Phong) {
+        const bool lit = mode == RenderMode::Phong || mode == RenderMode::Facet ||
+                         mode == RenderMode::Gouraud || mode == RenderMode::PhongMesh;
+        if (!lit) {
           // Data views are in [0,1] un-premultiplied, so premultiplied values are ≤ alpha.
           ASSERT_LE(img.rgba[i + c], a + 1e-5f);
           ASSERT_GE(img.rgba[i + c], -1e-6f);
@@ -224,13 +226,97 @@ TEST(RenderTest, DataViewsAreFiniteAndBounded) {
   }
 }
 
+TEST(RenderTest, MeshModesAgreeWithPhongOnAPlane) {
+  // A plane, an orthographic view (V constant) and a directional light (L constant): the
+  // exact normal, the facet normal, the interpolated mesh normal and vertex lighting are all
+  // the same, so the four lit modes must give the same image.
+  Scene scene;
+  scene.objects.push_back({MakePlane({-1, -1, 0}, {2, 0, 0}, {0.3, 2, 0.4}, 2, 2)});
+  scene.objects[0].flipNormals = true;  // seen from its back: two-sided lighting must flip
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = glm::vec3(0.3f, -0.2f, -1.0f);
+  scene.lights = {sun};
+  scene.camera = TopDown(3.0);
+  RenderOptions opt{.width = 48, .height = 48, .samplesPerPixel = 4, .shadingRate = 6.0};
+  std::string error;
+  const Image phong = Render(scene, opt, &error);
+  ASSERT_EQ(phong.width, 48) << error;
+  float maxPhong = 0.0f;
+  for (float v : phong.rgba) maxPhong = std::max(maxPhong, v);
+  EXPECT_GT(maxPhong, 0.3f);  // lit, not just ambient
+  for (RenderMode mode : {RenderMode::Facet, RenderMode::Gouraud, RenderMode::PhongMesh}) {
+    opt.mode = mode;
+    const Image img = Render(scene, opt, &error);
+    ASSERT_EQ(img.width, 48) << error;
+    float maxDiff = 0.0f;
+    for (size_t i = 0; i < img.rgba.size(); ++i)
+      maxDiff = std::max(maxDiff, std::abs(img.rgba[i] - phong.rgba[i]));
+    // 1e-4: float cross products and interpolation of ~unit vectors over a few pixels.
+    EXPECT_LT(maxDiff, 1e-4f) << "mode " << int(mode);
+  }
+}
+
+TEST(RenderTest, FacetDiffersFromExactNormalsOnACoarseSphere) {
+  // The point of the exact normal: on a sphere diced coarsely, facet shading is visibly
+  // different, while Phong (exact normal) is not affected by the dicing rate.
+  Scene scene;
+  scene.objects.push_back({MakeSphere({0, 0, 0}, 1.0)});
+  scene.autoCamera = true;
+  RenderOptions coarse{.width = 64, .height = 64, .samplesPerPixel = 4, .shadingRate = 12.0};
+  RenderOptions fine = coarse;
+  fine.shadingRate = 1.0;
+  std::string error;
+  const Image phongCoarse = Render(scene, coarse, &error);
+  const Image phongFine = Render(scene, fine, &error);
+  coarse.mode = RenderMode::Facet;
+  const Image facet = Render(scene, coarse, &error);
+  ASSERT_EQ(facet.width, 64) << error;
+  double diffFacet = 0.0, diffPhong = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < facet.rgba.size(); i += 4) {
+    // Only pixels fully covered in all three (the coarse silhouette differs from the fine).
+    if (facet.rgba[i + 3] < 1.0f || phongFine.rgba[i + 3] < 1.0f) continue;
+    ++n;
+    diffFacet += std::abs(facet.rgba[i] - phongFine.rgba[i]);
+    diffPhong += std::abs(phongCoarse.rgba[i] - phongFine.rgba[i]);
+  }
+  ASSERT_GT(n, 500);
+  // Exact normals: only the (u,v) interpolation inside a coarse micropolygon moves the
+  // sample, by far less than a facet's normal error (~5° at 12 px per edge).
+  EXPECT_LT(diffPhong / n, 0.01);
+  EXPECT_GT(diffFacet / n, 3.0 * diffPhong / n + 0.005);
+}
+
+TEST(RenderTest, WireframeDrawsPatchBoundaries) {
+  // 2×2 patches over [−1,1]², 16 px per unit: the shared boundary x = 0 is raster column 32
+  // (pixels 31 and 32 touch it), the isoline u = ½ of the left patches is x = −0.5 (column
+  // 24); between isolines u = 0 and ¼ (x = −0.875, column 18, ≥ 1 px from both) is fill.
+  Scene scene;
+  scene.objects.push_back({MakePlane({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, 2, 2)});
+  scene.camera = TopDown(4.0);
+  RenderOptions opt{.mode = RenderMode::Wireframe, .width = 64, .height = 64};
+  opt.filter = "box";
+  opt.filterWidth = 1.0f;
+  std::string error;
+  const Image img = Render(scene, opt, &error);
+  ASSERT_EQ(img.width, 64) << error;
+  // A row between horizontal isolines: raster [22, 23) is world y ∈ (0.5625, 0.625], v of the
+  // upper patches ≥ 1 px from both ½ (row 24) and ¾ (row 20).
+  const int y = 22;
+  EXPECT_GT(img.Pixel(31, y)[0] + img.Pixel(32, y)[0], 0.9f);  // boundary: white line
+  EXPECT_GT(img.Pixel(23, y)[0] + img.Pixel(24, y)[0], 0.3f);  // isoline: grey line
+  EXPECT_LT(img.Pixel(18, y)[0], 0.2f);                        // fill: dark
+  EXPECT_EQ(img.Pixel(18, y)[3], 1.0f);                        // but covered
+}
+
 TEST(RenderTest, ClearErrors) {
   Scene scene;
   scene.objects.push_back({MakeSphere({0, 0, 0}, 1.0)});
   std::string error;
-  RenderOptions opt{.mode = RenderMode::Wireframe, .width = 8, .height = 8};
+  RenderOptions opt{.mode = RenderMode(99), .width = 8, .height = 8};
   EXPECT_EQ(Render(scene, opt, &error).width, 0);
-  EXPECT_NE(error.find("wireframe"), std::string::npos) << error;
+  EXPECT_NE(error.find("render mode"), std::string::npos) << error;
   opt.mode = RenderMode::Phong;
   opt.filter = "no-such-filter";
   EXPECT_EQ(Render(scene, opt, &error).width, 0);
