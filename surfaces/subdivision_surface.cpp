@@ -210,24 +210,53 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
                 ", got smooth " + std::to_string(options.approxLevelSmooth) + " and sharp " +
                 std::to_string(options.approxLevelSharp));
   if (cage.faceSizes.empty()) return fail("no faces");
-  if (cage.faceLines.size() != cage.faceSizes.size())
-    return fail("internal: faceLines and faceSizes differ in size");
+  // A cage built in code rather than read need not carry source lines; name faces then.
+  const bool haveLines = cage.faceLines.size() == cage.faceSizes.size();
+  auto where = [&](int f) {
+    return haveLines ? name + ":" + std::to_string(cage.faceLines[f]) + ": "
+                     : name + ": face " + std::to_string(f) + ": ";
+  };
 
-  // Scheme rules the reader cannot know: Loop takes triangles only; Bfr bounds the face size.
-  for (int f = 0; f < cage.NumFaces(); ++f) {
+  // What the reader guarantees, checked again for cages built in code (OpenSubdiv does not
+  // check indices), and the scheme rules the reader cannot know: Loop takes triangles only;
+  // Bfr bounds the face size.
+  std::size_t total = 0;
+  for (int n : cage.faceSizes) total += n < 0 ? 0 : static_cast<std::size_t>(n);
+  if (total != cage.faceIndices.size())
+    return fail("face sizes add up to " + std::to_string(total) + " but there are " +
+                std::to_string(cage.faceIndices.size()) + " face indices");
+  for (int f = 0, offset = 0; f < cage.NumFaces(); offset += cage.faceSizes[f++]) {
     const int n = cage.faceSizes[f];
-    const std::string where = name + ":" + std::to_string(cage.faceLines[f]) + ": ";
+    if (n < 3) {
+      error = where(f) + "a face needs at least 3 vertices, got " + std::to_string(n);
+      return nullptr;
+    }
+    for (int k = 0; k < n; ++k) {
+      const int v = cage.faceIndices[offset + k];
+      if (v < 0 || v >= cage.NumVertices()) {
+        error = where(f) + "vertex index " + std::to_string(v) + " out of range (0-based, " +
+                std::to_string(cage.NumVertices()) + " vertices)";
+        return nullptr;
+      }
+    }
     if (options.scheme == SubdivisionScheme::Loop && n != 3) {
-      error = where + "face has " + std::to_string(n) +
+      error = where(f) + "face has " + std::to_string(n) +
               " vertices; the loop scheme takes triangles only";
       return nullptr;
     }
     if (n > Bfr::Limits::MaxFaceSize()) {
-      error = where + "face has " + std::to_string(n) + " vertices; at most " +
+      error = where(f) + "face has " + std::to_string(n) + " vertices; at most " +
               std::to_string(Bfr::Limits::MaxFaceSize()) + " are supported";
       return nullptr;
     }
   }
+  for (const CageCrease& c : cage.creases)
+    if (c.v0 < 0 || c.v0 >= cage.NumVertices() || c.v1 < 0 || c.v1 >= cage.NumVertices())
+      return fail("crease vertex out of range");
+  for (const CageCorner& c : cage.corners)
+    if (c.vertex < 0 || c.vertex >= cage.NumVertices()) return fail("corner vertex out of range");
+  for (int h : cage.holes)
+    if (h < 0 || h >= cage.NumFaces()) return fail("hole face out of range");
 
   // Base mesh → Far::TopologyDescriptor (crease and corner weights are float in Far).
   std::vector<Far::Index> creasePairs;

@@ -972,6 +972,12 @@ TEST(SubdivisionSurface, BadCagesAreClearErrors) {
   // Out-of-range options.
   EXPECT_FALSE(SubdivisionSurface::Create(*cage, {.approxLevelSmooth = 0}, error));
   EXPECT_EQ(error, "mixed.obj: approximation levels must be in 1..10, got smooth 0 and sharp 6");
+  // A cage built in code is checked again (no source lines: faces are named by index).
+  ObjCage coded = *cage;
+  coded.faceLines.clear();
+  coded.faceIndices[0] = 9;
+  EXPECT_FALSE(SubdivisionSurface::Create(coded, {}, error));
+  EXPECT_EQ(error, "mixed.obj: face 0: vertex index 9 out of range (0-based, 5 vertices)");
   // Out-of-range index and a non-manifold edge stop at the reader, before OpenSubdiv sees them.
   EXPECT_FALSE(ReadObjCageText("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "range.obj", error));
   EXPECT_EQ(error, "range.obj:4: face vertex index 4 out of range (3 vertices)");
