@@ -149,18 +149,22 @@ int RunRender(const RenderArgs& args) {
   if (!args.ambient.empty() && !ParseVec3(args.ambient, &scene.ambient, &error))
     return Fail("--ambient: " + error);
 
-  // 3. The camera: framed from the bounds unless the file or the command line places it.
-  const Bounds3 bounds = WorldBounds(scene);
-  const bool framed = !file.given.eye && args.eye.empty();
-  if (framed) {
+  // 3. The camera: Render frames the scene's bounds unless the file or the command line
+  //    places the camera; given pieces (say only --fov) are laid over that framing.
+  const bool fileCamera = file.given.eye || file.given.target || file.given.up ||
+                          file.given.fov || file.given.projection || file.given.orthoHeight;
+  const bool cliCamera = !args.eye.empty() || !args.target.empty() || !args.up.empty() ||
+                         args.fov || args.orthoHeight;
+  if (!fileCamera && !cliCamera) {
+    scene.autoCamera = true;
+  } else if (!file.given.eye) {
+    const Bounds3 bounds = WorldBounds(scene);
     CameraDesc frame = FrameBounds(bounds, double(options.width) / options.height);
     if (!file.given.target) scene.camera.target = frame.target;
     if (!file.given.up) scene.camera.up = frame.up;
     if (!file.given.fov) scene.camera.fovDegrees = frame.fovDegrees;
     if (!file.given.orthoHeight) scene.camera.orthoHeight = frame.orthoHeight;
     scene.camera.eye = frame.eye;
-  } else if (!file.given.target && args.target.empty()) {
-    scene.camera.target = bounds.Center();
   }
   if (!args.eye.empty() && !ParseVec3(args.eye, &scene.camera.eye, &error))
     return Fail("--eye: " + error);
