@@ -7,6 +7,8 @@ target_sources(patchlight PRIVATE
   cli_info.cpp
   cli_model.cpp
 )
+# patchlight study: normal-accuracy studies.
+target_sources(patchlight PRIVATE cli_study.cpp)
 target_link_libraries(patchlight PRIVATE render surfaces shading CLI11::CLI11 patchlight_warnings)
 # The program lands at the top of the build tree: build/release/patchlight.
 set_target_properties(patchlight PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -18,6 +18,7 @@ using CommandRunner = std::function<int()>;
 CommandRunner AddRenderCommand(CLI::App& app);
 CommandRunner AddEvalCommand(CLI::App& app);
 CommandRunner AddInfoCommand(CLI::App& app);
+CommandRunner AddStudyCommand(CLI::App& app);
 
 /// Prints "patchlight: <message>" on stderr and returns 1.
 int Fail(const std::string& message);

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   add(AddRenderCommand);
   add(AddEvalCommand);
   add(AddInfoCommand);
+  add(AddStudyCommand);
 
   try {
     app.parse(argc, argv);

@@ -26,6 +26,13 @@ target_sources(surfaces PRIVATE
   subdivision_surface.cpp
 )
 
+# Mesh-derived normals (welded grids per patch, the vertex-normal estimators) and the
+# normal-accuracy study over them.
+target_sources(surfaces PRIVATE
+  mesh_normals.cpp
+  normal_study.cpp
+)
+
 # The built-in teapot: samples/models/teapot.bpt compiled in as a string, parsed by the same
 # .bpt reader as any file.
 set(PATCHLIGHT_TEAPOT_BPT "${PROJECT_SOURCE_DIR}/samples/models/teapot.bpt")

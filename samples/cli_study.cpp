@@ -1,0 +1,175 @@
+// patchlight study MODEL: how far mesh-derived normals are from the exact ones, per level,
+// method and site, with convergence orders.
+//
+// Everything is computed before anything is written; the CSV and JSON files are written to a
+// temporary file beside the target and renamed into place, so a failure never leaves a partial
+// file or replaces a good one.
+#include "samples/cli.h"
+#include "samples/cli_model.h"
+
+#include "surfaces/normal_study.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <set>
+
+namespace patchlight {
+namespace {
+
+struct StudyArgs {
+  ModelArgs model;
+  std::vector<int> levels{8, 16, 32, 64};
+  std::vector<std::string> methods;
+  double jitter = 0.0;
+  std::uint64_t seed = 1;
+  int samplesPerTriangle = 4;
+  std::string csvFile;
+  std::string jsonFile;
+  bool quiet = false;
+};
+
+// Writes `text` to `path` through a temporary in the same directory and a rename (atomic on
+// POSIX file systems); false and *error on any failure, with the temporary removed.
+bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* error) {
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      *error = path + ": cannot open '" + temp + "' for writing";
+      return false;
+    }
+    out << text;
+    out.flush();
+    if (!out) {
+      *error = path + ": write failed";
+      out.close();
+      std::remove(temp.c_str());
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) {
+    *error = path + ": cannot rename the temporary into place: " + ec.message();
+    std::remove(temp.c_str());
+    return false;
+  }
+  return true;
+}
+
+std::string FormatOrder(const ConvergenceOrder& o, const std::optional<double>& order) {
+  if (o.exact) return "exact";
+  if (!order) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", *order);
+  return buffer;
+}
+
+void PrintTable(const StudyResult& result, const std::string& model, const StudyArgs& args) {
+  std::printf("study of %s: jitter %.3g h, seed %llu, %d interior samples per triangle\n",
+              model.c_str(), args.jitter, static_cast<unsigned long long>(args.seed),
+              args.samplesPerTriangle);
+  std::printf("%6s  %-14s %-16s %9s %12s %12s %12s %12s\n", "level", "method", "site", "count",
+              "max_deg", "rms_deg", "mean_deg", "p99_deg");
+  for (const StudyRow& r : result.rows) {
+    std::printf("%6d  %-14s %-16s %9lld %12.4e %12.4e %12.4e %12.4e\n", r.level,
+                std::string(NormalMethodName(r.method)).c_str(),
+                std::string(StudySiteName(r.site)).c_str(), static_cast<long long>(r.stats.count),
+                r.stats.maxDeg, r.stats.rmsDeg, r.stats.meanDeg, r.stats.p99Deg);
+  }
+  std::printf(
+      "\nconvergence order p (error ~ N^-p; least-squares slope of log(error) vs log(N), "
+      "negated)\n");
+  std::printf("%-14s %-16s %6s %10s %10s\n", "method", "site", "levels", "rms_order", "max_order");
+  for (const ConvergenceOrder& o : result.orders) {
+    std::printf("%-14s %-16s %6d %10s %10s\n", std::string(NormalMethodName(o.method)).c_str(),
+                std::string(StudySiteName(o.site)).c_str(), o.numLevels,
+                FormatOrder(o, o.rmsOrder).c_str(), FormatOrder(o, o.maxOrder).c_str());
+  }
+}
+
+int RunStudy(const StudyArgs& args) {
+  StudyOptions options;
+  options.levels = args.levels;
+  options.jitter = args.jitter;
+  options.seed = args.seed;
+  options.samplesPerTriangle = args.samplesPerTriangle;
+  if (!args.methods.empty()) {
+    options.methods.clear();
+    std::set<NormalMethod> seen;
+    for (const std::string& name : args.methods) {
+      std::optional<NormalMethod> m = ParseNormalMethod(name);
+      if (!m) {
+        std::string valid;
+        for (NormalMethod k : AllNormalMethods())
+          valid += (valid.empty() ? "" : ", ") + std::string(NormalMethodName(k));
+        return Fail("--methods: unknown method '" + name + "', expected one of " + valid);
+      }
+      if (seen.insert(*m).second) options.methods.push_back(*m);
+    }
+  }
+  for (int level : options.levels)
+    if (level < 1 || level > kMaxMeshLevel)
+      return Fail("--levels: " + std::to_string(level) + " is out of range, expected 1.." +
+                  std::to_string(kMaxMeshLevel));
+  if (!(args.jitter >= 0.0 && args.jitter < 0.25))
+    return Fail("--jitter: expected 0 <= H < 0.25 (in units of the grid step h), got " +
+                std::to_string(args.jitter));
+  if (args.samplesPerTriangle < 0)
+    return Fail("--samples: expected a count >= 0, got " + std::to_string(args.samplesPerTriangle));
+
+  std::string error;
+  LoadedModel model = LoadModelFromArgs(args.model, &error);
+  if (!model.surface) return Fail(error);
+
+  StudyResult result;
+  if (!RunNormalStudy(*model.surface, options, &result, &error)) return Fail(error);
+
+  if (!args.csvFile.empty() &&
+      !WriteFileAtomically(args.csvFile, StudyCsv(result, model.source), &error))
+    return Fail(error);
+  if (!args.jsonFile.empty() &&
+      !WriteFileAtomically(args.jsonFile, StudyJson(result, model.source, options), &error))
+    return Fail(error);
+  if (!args.quiet) PrintTable(result, model.source, args);
+  return std::fflush(stdout) == 0 ? 0 : Fail("cannot write to standard output");
+}
+
+}  // namespace
+
+CommandRunner AddStudyCommand(CLI::App& app) {
+  auto args = std::make_shared<StudyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "study",
+      "Normal-accuracy study: tessellate every patch on an N x N grid, weld the seams, estimate "
+      "vertex normals by each method and report the angle to the exact normal (degrees) at "
+      "mesh vertices, boundary and near-degenerate vertices, and interior sample points, with "
+      "the convergence order over the levels.");
+  AddModelOptions(cmd, &args->model, /*modelRequired=*/true);
+  cmd->add_option("--levels", args->levels, "Grid cells per patch edge, e.g. 8,16,32,64")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--methods", args->methods,
+                  "Comma-separated methods: face, uniform, area, angle, max, inv-edge, "
+                  "sqrt-inv-edge (default: all)")
+      ->delimiter(',');
+  cmd->add_option("--jitter", args->jitter,
+                  "Move interior grid points by up to H*h in u and v (seeded; 0 <= H < 0.25)")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the jitter and the interior sample points")
+      ->capture_default_str();
+  cmd->add_option("--samples", args->samplesPerTriangle, "Interior sample points per triangle")
+      ->capture_default_str();
+  cmd->add_option("--csv", args->csvFile,
+                  "Write model,level,method,site,count,max_deg,rms_deg,mean_deg,p99_deg");
+  cmd->add_option("--json", args->jsonFile, "Write the rows and convergence orders as JSON");
+  cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on standard output");
+  return [args] { return RunStudy(*args); };
+}
+
+}  // namespace patchlight
