@@ -49,9 +49,10 @@ ModelQueryDomain QueryDomain(const LoadedModel& model) {
     domain.count = subdiv->NumFaces();
     domain.unit = "face";
     domain.checkUV = [subdiv](int face, glm::dvec2 uv) -> std::string {
-      int patches = subdiv->NumFacePatches(face);
-      if (patches == 0) return "face " + std::to_string(face) + " is a hole: it has no surface";
-      if (patches == 1) return CheckUnitDomain(subdiv->Domain(subdiv->FacePatch(face)), uv);
+      if (subdiv->NumFacePatches(face) == 0)
+        return "face " + std::to_string(face) + " is a hole: it has no surface";
+      if (!subdiv->FaceHasSubFaces(face))
+        return CheckUnitDomain(subdiv->Domain(subdiv->FacePatch(face)), uv);
       // An N-gon: Bfr's tiled QUAD_SUBFACES coordinates, clamped into the tiles by Bfr.
       if (uv.x < 0.0 || uv.y < 0.0) return "(u,v) must not be negative";
       return "";
