@@ -243,7 +243,8 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--ortho", args->orthoHeight,
                   "Orthographic projection with this view height in world units")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--mode", args->mode, "What to show: " + JoinNames(RenderModeNames()))
+  cmd->add_option("--mode", args->mode,
+                  "What to show (default phong: per-sample lighting with the exact normal)")
       ->check(CLI::IsMember(std::vector<std::string>(RenderModeNames().begin(),
                                                      RenderModeNames().end())));
   cmd->add_option("--light", args->lights,
@@ -256,7 +257,7 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_flag("--flip-normals", args->flipNormals,
                 "Reverse the model's orientation (N -> -N), e.g. for Newell's teacup");
   cmd->add_option("--filter", args->filter,
-                  "Reconstruction filter (default gaussian): " + JoinNames(FilterNames()))
+                  "Reconstruction filter, an OpenImageIO Filter2D (default gaussian)")
       ->check(CLI::IsMember(std::vector<std::string>(FilterNames().begin(), FilterNames().end())));
   cmd->add_option("--filter-width", args->filterWidth,
                   "Filter width in pixels (default: the filter's recommended width)")
