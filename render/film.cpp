@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/filter.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -10,19 +11,31 @@ namespace patchlight {
 
 bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
                          std::string* error) {
-  // The recommended width comes from OpenImageIO's own filter list.
-  float w = width;
-  if (!(w > 0.0f)) {
-    w = 0.0f;
+  // The recommended width comes from OpenImageIO's own filter list, looked up by the name
+  // given or, for an alias ("catrom", "lanczos", "b-spline"), by the filter's own name.
+  auto recommended = [](const std::string& n) {
+    auto bare = [](std::string x) {
+      x.erase(std::remove(x.begin(), x.end(), '-'), x.end());
+      return x;
+    };
     for (int i = 0; i < OIIO::Filter2D::num_filters(); ++i) {
       OIIO::FilterDesc d;
       OIIO::Filter2D::get_filterdesc(i, &d);
-      if (name == d.name) w = d.width;
+      if (bare(n) == bare(d.name)) return d.width;
     }
-    if (w <= 0.0f) w = 3.0f;  // aliases (e.g. "catrom") are not listed; 3 px is a sane width
+    return 0.0f;
+  };
+  using FilterPtr = std::unique_ptr<OIIO::Filter2D, void (*)(OIIO::Filter2D*)>;
+  FilterPtr probe(OIIO::Filter2D::create(name, 1.0f, 1.0f), &OIIO::Filter2D::destroy);
+  if (!probe) {
+    if (error) *error = "unknown reconstruction filter '" + name + "'";
+    return false;
   }
-  std::unique_ptr<OIIO::Filter2D, void (*)(OIIO::Filter2D*)> f(OIIO::Filter2D::create(name, w, w),
-                                                               &OIIO::Filter2D::destroy);
+  float w = width;
+  if (!(w > 0.0f)) w = recommended(name);
+  if (!(w > 0.0f)) w = recommended(probe->name());
+  if (!(w > 0.0f)) w = 3.0f;
+  FilterPtr f(OIIO::Filter2D::create(name, w, w), &OIIO::Filter2D::destroy);
   if (!f) {
     if (error) *error = "unknown reconstruction filter '" + name + "'";
     return false;

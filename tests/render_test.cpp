@@ -310,6 +310,28 @@ TEST(RenderTest, WireframeDrawsPatchBoundaries) {
   EXPECT_EQ(img.Pixel(18, y)[3], 1.0f);                        // but covered
 }
 
+TEST(RenderTest, FilterWeightsAreNormalized) {
+  // A flat colour filling the whole view: whatever the filter (separable or not, with negative
+  // lobes, by alias), Σw·c/Σw is c and coverage is 1 at every pixel. OpenImageIO's raw weights
+  // sum to anything but 1, so this fails without the normalization.
+  Scene scene;
+  scene.objects.push_back({MakePlane({-5, -5, 0}, {10, 0, 0}, {0, 10, 0})});
+  scene.materials = {FlatColour({0.2f, 0.4f, 0.6f})};
+  scene.camera = TopDown(2.0);
+  for (const char* filter : {"gaussian", "mitchell", "catrom", "lanczos3", "disk", "box"}) {
+    RenderOptions opt{.mode = RenderMode::Flat, .width = 24, .height = 16, .samplesPerPixel = 4};
+    opt.filter = filter;
+    std::string error;
+    const Image img = Render(scene, opt, &error);
+    ASSERT_EQ(img.width, 24) << filter << ": " << error;
+    for (size_t i = 0; i < img.rgba.size(); i += 4) {
+      // 1e-5: a float sum of ≤ 16·36 weights of either sign, divided by itself.
+      ASSERT_NEAR(img.rgba[i + 3], 1.0f, 1e-5f) << filter;
+      ASSERT_NEAR(img.rgba[i + 2], 0.6f, 1e-5f) << filter;
+    }
+  }
+}
+
 TEST(RenderTest, ClearErrors) {
   Scene scene;
   scene.objects.push_back({MakeSphere({0, 0, 0}, 1.0)});
