@@ -31,6 +31,12 @@ target_sources(unit_tests PRIVATE
   obj_cage_reader_test.cpp
   subdivision_surface_test.cpp
 )
+# Mesh-derived normals and the normal-accuracy study (its JSON is checked with nlohmann-json).
+target_sources(unit_tests PRIVATE
+  mesh_normals_test.cpp
+  normal_study_test.cpp
+)
+target_link_libraries(unit_tests PRIVATE nlohmann_json::nlohmann_json)
 # The subdivision tests hold Bfr against Far (uniform refinement, limit masks) directly.
 target_link_libraries(unit_tests PRIVATE OpenSubdiv::osdCPU)
 
