@@ -2,6 +2,7 @@
 #include "render/renderer.h"
 
 #include "render/camera.h"
+#include "render/rasterizer.h"
 #include "surfaces/analytic_surfaces.h"
 
 #include <gtest/gtest.h>
@@ -330,6 +331,78 @@ TEST(RenderTest, FilterWeightsAreNormalized) {
       ASSERT_NEAR(img.rgba[i + 2], 0.6f, 1e-5f) << filter;
     }
   }
+}
+
+TEST(RenderTest, PhongMatchesClosedFormOnAnEllipsoid) {
+  // Oracle: a sphere scaled to an ellipsoid (semi-axes a, b, c: the normal needs the inverse
+  // transpose), seen orthographically from +z, lit by a point light. Each pixel (box filter)
+  // must equal the mean of Shade() at its samples' exact ray hits with the closed-form normal
+  // ∇(x²/a² + y²/b² + z²/c²).
+  const double a = 1.6, b = 1.0, c = 0.7;
+  const glm::dvec3 centre(0.2, 0.0, 0.0);
+  Scene scene;
+  SceneObject obj{MakeSphere({0, 0, 0}, 1.0, 8, 4)};
+  obj.worldFromObject = glm::dmat4(glm::dvec4(a, 0, 0, 0), glm::dvec4(0, b, 0, 0),
+                                   glm::dvec4(0, 0, c, 0), glm::dvec4(centre, 1));
+  scene.objects.push_back(obj);
+  Light light;
+  light.position = glm::vec3(2.0f, 1.5f, 4.0f);
+  scene.lights = {light};
+  scene.ambient = glm::vec3(0.5f);
+  scene.camera = TopDown(4.0);
+  const int w = 64, h = 64, spp = 16;
+  RenderOptions opt{.width = w, .height = h, .samplesPerPixel = spp, .seed = 3};
+  opt.filter = "box";
+  opt.filterWidth = 1.0f;
+  std::string error;
+  const Image img = Render(scene, opt, &error);
+  ASSERT_EQ(img.width, w) << error;
+  const Camera cam(scene.camera, w, h);
+  const double ppu = cam.PixelsPerUnit();
+  int compared = 0;
+  float maxErr = 0.0f;
+  double sumErr = 0.0;
+  for (int py = 0; py < h; ++py) {
+    for (int px = 0; px < w; ++px) {
+      glm::vec3 sum(0.0f);
+      bool usable = img.Pixel(px, py)[3] == 1.0f;
+      for (int s = 0; s < spp && usable; ++s) {
+        const glm::vec2 o = SampleOffset(px, py, s, 4, opt.seed);
+        // Raster → world on the view plane (eye on +z looking down, up = +y).
+        const double x = (px + o.x - 0.5 * w) / ppu, y = -(py + o.y - 0.5 * h) / ppu;
+        const double qx = (x - centre.x) / a, qy = (y - centre.y) / b;
+        const double r2 = 1.0 - qx * qx - qy * qy;
+        if (r2 <= 0.0) {
+          usable = false;
+          break;
+        }
+        const double z = centre.z + c * std::sqrt(r2);
+        const glm::dvec3 P(x, y, z);
+        const glm::dvec3 N = glm::normalize(glm::dvec3(
+            (x - centre.x) / (a * a), (y - centre.y) / (b * b), (z - centre.z) / (c * c)));
+        if (N.z < 0.3) usable = false;  // grazing: colour changes fast across a pixel
+        sum += Shade(ShadingPoint{glm::vec3(P), glm::vec3(N), glm::vec3(0, 0, 1)},
+                     scene.materials[0], scene.lights, scene.ambient);
+      }
+      if (!usable) continue;
+      ++compared;
+      for (int ch = 0; ch < 3; ++ch) {
+        const float e = std::abs(img.Pixel(px, py)[ch] - sum[ch] / float(spp));
+        maxErr = std::max(maxErr, e);
+        sumErr += e / 3.0;
+      }
+    }
+  }
+  ASSERT_GT(compared, 1000);
+  RecordProperty("meanError", std::to_string(sumErr / compared));
+  RecordProperty("maxError", std::to_string(maxErr));
+  // The shaded point is the surface at the sample's (u,v), interpolated linearly across a
+  // ~1 px micropolygon, so it projects up to a few hundredths of a pixel away from the
+  // sample (the parameterization's curvature); in the specular highlight (gradients up to
+  // ~0.2 per px) that is a few 1e-3. A wrong normal (e.g. not the inverse transpose on this
+  // 1.6 : 1 : 0.7 ellipsoid) is off by tens of degrees, i.e. errors of 0.1 and more.
+  EXPECT_LT(maxErr, 6e-3f);
+  EXPECT_LT(sumErr / compared, 1e-3);  // measured 4.5e-4 (max 3.0e-3) at seed 3
 }
 
 TEST(RenderTest, ClearErrors) {
