@@ -4,6 +4,7 @@
 #include "render/camera.h"
 #include "render/rasterizer.h"
 #include "surfaces/analytic_surfaces.h"
+#include "surfaces/builtin_models.h"
 
 #include <gtest/gtest.h>
 
@@ -110,12 +111,12 @@ bool RayHitsSphere(const Camera& cam, double x, double y, glm::dvec3 center, dou
   return along > 0 && glm::length(oc - along * dir) < radius;
 }
 
-TEST(RenderTest, ClosedSphereShowsNoBackgroundInsideSilhouette) {
-  // Several views, including straight at a pole (collapsed edges, rate 1) and along a seam.
-  const glm::dvec3 center(0.3, -0.2, 0.1);
-  const double radius = 1.0;
+// Several views, including straight at a pole (collapsed edges, rate 1) and along a seam:
+// inside the analytic silhouette every pixel is fully covered, outside none is.
+void ExpectWatertightSphere(std::shared_ptr<const PatchSet> sphere, glm::dvec3 center,
+                            double radius, glm::dmat4 worldFromObject = glm::dmat4(1.0)) {
   Scene scene;
-  scene.objects.push_back({MakeSphere(center, radius, 8, 4)});
+  scene.objects.push_back({sphere, worldFromObject});
   const glm::dvec3 eyes[] = {{0, -5, 0}, {0, 0, 5}, {0, 0, -4}, {3, 2, 1.5}, {-2, 3, -3}};
   for (const glm::dvec3& eyeDir : eyes) {
     scene.camera.eye = center + eyeDir;
@@ -159,6 +160,22 @@ TEST(RenderTest, ClosedSphereShowsNoBackgroundInsideSilhouette) {
     }
     EXPECT_GT(inside, 500);  // the test looked at a real disc
   }
+}
+
+TEST(RenderTest, ClosedSphereShowsNoBackgroundInsideSilhouette) {
+  ExpectWatertightSphere(MakeSphere({0.3, -0.2, 0.1}, 1.0, 8, 4), {0.3, -0.2, 0.1}, 1.0);
+}
+
+TEST(RenderTest, BezierSphereIsWatertight) {
+  // builtin:sphere: 8 rational biquadratic octants, each with a pole; neighbours evaluate their
+  // shared edges independently (and the other way round), the real test of edge rates.
+  std::string error;
+  std::shared_ptr<const PatchSet> sphere = BuiltinModel("builtin:sphere", &error);
+  ASSERT_TRUE(sphere) << error;
+  const glm::dvec3 c(0.3, -0.2, 0.1);
+  ExpectWatertightSphere(sphere, c, 1.0,
+                         glm::dmat4(glm::dvec4(1, 0, 0, 0), glm::dvec4(0, 1, 0, 0),
+                                    glm::dvec4(0, 0, 1, 0), glm::dvec4(c, 1)));
 }
 
 TEST(RenderTest, DeterministicAcrossThreadsAndTiling) {
@@ -403,6 +420,39 @@ TEST(RenderTest, PhongMatchesClosedFormOnAnEllipsoid) {
   // 1.6 : 1 : 0.7 ellipsoid) is off by tens of degrees, i.e. errors of 0.1 and more.
   EXPECT_LT(maxErr, 6e-3f);
   EXPECT_LT(sumErr / compared, 1e-3);  // measured 4.5e-4 (max 3.0e-3) at seed 3
+}
+
+TEST(RenderTest, DefaultTeapotIsFramedAndHasAHighlight) {
+  // No camera, no lights: FrameBounds and DefaultLights. The whole teapot is in the frame
+  // (no coverage on the border), fills a fair part of it, and the key light leaves a specular
+  // highlight: diffuse alone peaks at ka·C·Ia + kd·C·Ii ≈ 0.08 + 0.48 (plus a weak fill),
+  // the highlight adds up to ks·Ii ≈ 0.43.
+  std::string error;
+  Scene scene;
+  scene.objects.push_back({BuiltinModel("builtin:teapot", &error)});
+  ASSERT_TRUE(scene.objects[0].surface) << error;
+  scene.autoCamera = true;
+  // 384 px wide: the highlight spans a few pixels (at 192 it is smaller than one).
+  RenderOptions opt{.width = 384, .height = 216, .samplesPerPixel = 4};
+  const Image img = Render(scene, opt, &error);
+  ASSERT_EQ(img.width, 384) << error;
+  double coverage = 0.0;
+  float peak = 0.0f;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const float* p = img.Pixel(x, y);
+      for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(p[c]));
+      coverage += p[3];
+      if (p[3] == 1.0f) peak = std::max(peak, p[1]);
+      if (x == 0 || y == 0 || x == img.width - 1 || y == img.height - 1) {
+        ASSERT_EQ(p[3], 0.0f) << "teapot touches the border at " << x << "," << y;
+      }
+    }
+  }
+  coverage /= double(img.width) * img.height;
+  EXPECT_GT(coverage, 0.12);
+  EXPECT_LT(coverage, 0.7);
+  EXPECT_GT(peak, 0.8f);  // measured 0.90 at 960 px
 }
 
 TEST(RenderTest, ClearErrors) {
