@@ -47,3 +47,12 @@ target_compile_definitions(unit_tests PRIVATE
 target_link_libraries(unit_tests PRIVATE render surfaces shading GTest::gtest_main
                       patchlight_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+
+# Bad input end to end: the program on every malformed file of tests/bad_inputs/cases.txt
+# (exit status, one-line message, no output written or replaced).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME bad_inputs
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
+                   $<TARGET_FILE:patchlight>)
+endif()
