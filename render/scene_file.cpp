@@ -110,6 +110,48 @@ std::string PointerToken(std::string_view key) {
   return out;
 }
 
+// Messages are one line: a string from the file may hold escaped control characters ("\n",
+// "\u001b"), which must not break the line or reach a terminal; each becomes '?'.
+std::string OneLine(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
+
+// Where a number token (as nlohmann quotes it in "number overflow parsing '1e999'") first
+// occurs outside a string, as a byte offset; npos if not found. The first such occurrence is
+// the one that overflowed: an identical earlier token would have overflowed first.
+size_t FindNumberToken(std::string_view text, std::string_view token) {
+  bool inString = false;
+  auto numberChar = [](char c) {
+    return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;  // skip the escaped character
+      else if (c == '"')
+        inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (text.substr(i, token.size()) == token && (i == 0 || !numberChar(text[i - 1])) &&
+               (i + token.size() == text.size() || !numberChar(text[i + token.size()]))) {
+      return i;
+    }
+  }
+  return std::string_view::npos;
+}
+
+// "line:column" (1-based) of byte offset `pos` in `text`.
+std::string LineColumn(std::string_view text, size_t pos) {
+  pos = std::min(pos, text.size());
+  const size_t line = 1 + std::count(text.begin(), text.begin() + pos, '\n');
+  const size_t lineStart = text.rfind('\n', pos == 0 ? std::string_view::npos : pos - 1);
+  const size_t column = pos - (lineStart == std::string_view::npos ? 0 : lineStart + 1) + 1;
+  return std::to_string(line) + ":" + std::to_string(column);
+}
+
 // Walks one parsed document; the first failure is kept, later calls return false at once.
 class Reader {
  public:
@@ -119,7 +161,7 @@ class Reader {
   const std::string& Error() const { return error_; }
 
   bool Fail(const std::string& path, const std::string& what) {
-    if (error_.empty()) error_ = name_ + ": " + (path.empty() ? "/" : path) + ": " + what;
+    if (error_.empty()) error_ = OneLine(name_ + ": " + (path.empty() ? "/" : path) + ": " + what);
     return false;
   }
 
@@ -233,15 +275,19 @@ bool Reader::ReadImage(const Json& j, SceneFile* s) {
     return false;
   RenderOptions& o = s->options;
   SceneFileGiven& g = s->given;
-  constexpr int64_t kMaxSize = 65536;  // sanity bound: 64K × 64K pixels is already ~68 GB RGBA
+  // The documented limits of a render, the same as the command line's (samples/cli_render.cpp):
+  // beyond them the image and film would ask for more memory than the user meant (16384² RGBA
+  // floats are already 4 GiB).
+  constexpr int64_t kMaxSize = 16384;
+  constexpr int64_t kMaxSamplesPerPixel = 1024;
   if (j.contains("width") &&
       !(g.width = Integer(j["width"], "/image/width", &o.width, 1, kMaxSize)))
     return false;
   if (j.contains("height") &&
       !(g.height = Integer(j["height"], "/image/height", &o.height, 1, kMaxSize)))
     return false;
-  if (j.contains("spp") &&
-      !(g.samplesPerPixel = Integer(j["spp"], "/image/spp", &o.samplesPerPixel, 1, 65536)))
+  if (j.contains("spp") && !(g.samplesPerPixel = Integer(j["spp"], "/image/spp", &o.samplesPerPixel,
+                                                         1, kMaxSamplesPerPixel)))
     return false;
   if (j.contains("filter")) {
     if (!String(j["filter"], "/image/filter", &o.filter)) return false;
@@ -592,16 +638,30 @@ std::optional<SceneFile> ReadSceneText(std::string_view text, const std::string&
   } catch (const Json::parse_error& e) {
     // e.byte counts the characters read, the offending one included: convert to line:column.
     const size_t pos = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    const size_t line = 1 + std::count(text.begin(), text.begin() + pos, '\n');
-    const size_t lineStart = text.rfind('\n', pos == 0 ? std::string_view::npos : pos - 1);
-    const size_t column = pos - (lineStart == std::string_view::npos ? 0 : lineStart + 1) + 1;
     // Keep nlohmann's description, drop its "[json.exception...] parse error at ...: " prefix.
     std::string what = e.what();
     const size_t colon = what.find(": ", what.find("parse error"));
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    if (error)
-      *error =
-          displayName + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + what;
+    if (error) *error = OneLine(displayName + ":" + LineColumn(text, pos) + ": " + what);
+    return std::nullopt;
+  } catch (const Json::out_of_range& e) {
+    // A number beyond double's range (1e999) is nlohmann's out_of_range 406, which carries no
+    // position: find the quoted token in the text instead.
+    std::string what = e.what();
+    if (const size_t bracket = what.find("] "); bracket != std::string::npos)
+      what = what.substr(bracket + 2);
+    std::string where;
+    const size_t open = what.find('\''), close = what.rfind('\'');
+    if (open != std::string::npos && close > open) {
+      const size_t pos =
+          FindNumberToken(text, std::string_view(what).substr(open + 1, close - open - 1));
+      if (pos != std::string_view::npos) where = ":" + LineColumn(text, pos);
+    }
+    if (error) *error = OneLine(displayName + where + ": " + what + " (expected a finite number)");
+    return std::nullopt;
+  } catch (const Json::exception& e) {
+    // Nothing else is documented for parse(); should anything come, it is still bad input.
+    if (error) *error = OneLine(displayName + ": " + e.what());
     return std::nullopt;
   }
   SceneFile scene;

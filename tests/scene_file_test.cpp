@@ -280,9 +280,9 @@ TEST(SceneFile, ErrorsNameTheJsonPath) {
        "scene.json: /objects/0/model: missing (expected a file path or \"builtin:NAME\")"},
       // out of range
       {R"({"image": {"width": -5}})",
-       "scene.json: /image/width: expected an integer in [1, 65536], got -5"},
+       "scene.json: /image/width: expected an integer in [1, 16384], got -5"},
       {R"({"image": {"spp": 0}})",
-       "scene.json: /image/spp: expected an integer in [1, 65536], got 0"},
+       "scene.json: /image/spp: expected an integer in [1, 1024], got 0"},
       {R"({"camera": {"fov": 180}})",
        "scene.json: /camera/fov: expected degrees in (0, 180), got 180"},
       {R"({"camera": {"fov": 0}})", "scene.json: /camera/fov: expected degrees in (0, 180), got 0"},
