@@ -2,6 +2,7 @@
 #include "render/renderer.h"
 
 #include "render/camera.h"
+#include "render/dicer.h"
 #include "render/rasterizer.h"
 #include "surfaces/analytic_surfaces.h"
 #include "surfaces/builtin_models.h"
@@ -11,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <random>
 
 namespace patchlight {
 namespace {
@@ -453,6 +455,63 @@ TEST(RenderTest, DefaultTeapotIsFramedAndHasAHighlight) {
   EXPECT_GT(coverage, 0.12);
   EXPECT_LT(coverage, 0.7);
   EXPECT_GT(peak, 0.8f);  // measured 0.90 at 960 px
+}
+
+TEST(DicerTest, EdgeRateIsSymmetricAndCollapsedEdgesGetOne) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> d(0.0, 300.0);
+  DiceOptions opt;
+  for (int iter = 0; iter < 1000; ++iter) {
+    std::vector<glm::dvec3> pts(9);
+    for (auto& p : pts) p = {d(rng), d(rng), 1.0 + d(rng)};
+    std::vector<glm::dvec3> rev(pts.rbegin(), pts.rend());
+    ASSERT_EQ(EdgeRate(pts, opt), EdgeRate(rev, opt));
+    ASSERT_GE(EdgeRate(pts, opt), 1);
+    ASSERT_LE(EdgeRate(pts, opt), opt.maxRate);
+  }
+  const std::vector<glm::dvec3> point(9, glm::dvec3(10, 20, 5));
+  EXPECT_EQ(EdgeRate(point, opt), 1);
+  // A straight 10.5 px edge at shading rate 1 needs 11 segments.
+  std::vector<glm::dvec3> line;
+  for (int j = 0; j <= 8; ++j) line.push_back({3.0 + 10.5 * j / 8.0, 7.0, 2.0});
+  EXPECT_EQ(EdgeRate(line, opt), 11);
+}
+
+TEST(DicerTest, NeighboursAgreeOnSharedEdgeRates) {
+  // Torus and sphere grids: patch (i,j)'s u=1 edge (edge 1) is patch (i+1,j)'s u=0 edge
+  // (edge 3), and its v=1 edge (edge 2) is patch (i,j+1)'s v=0 edge (edge 0). Both sides must
+  // pick the same rate from any view. The sphere's pole edges collapse: rate 1.
+  CameraDesc desc;
+  desc.eye = {3.0, -4.0, 2.5};
+  const Camera cam(desc, 640, 480);
+  const int nu = 8, nv = 4;
+  for (int shape = 0; shape < 2; ++shape) {
+    auto set =
+        shape == 0 ? MakeTorus({0, 0, 0}, 1.0, 0.4, nu, nv) : MakeSphere({0, 0, 0}, 1, nu, nv);
+    std::vector<std::array<int, 4>> rates(nu * nv);
+    for (int p = 0; p < nu * nv; ++p) {
+      std::array<int, 2> inner;
+      ChooseRates(*set, p, glm::dmat4(1.0), cam, DiceOptions{}, &rates[p], &inner);
+    }
+    for (int j = 0; j < nv; ++j) {
+      for (int i = 0; i < nu; ++i) {
+        const int p = j * nu + i, right = j * nu + (i + 1) % nu;
+        EXPECT_EQ(rates[p][1], rates[right][3]) << "patch " << p;
+        if (j + 1 < nv) {
+          EXPECT_EQ(rates[p][2], rates[(j + 1) * nu + i][0]) << "patch " << p;
+        }
+        if (shape == 0 && j + 1 == nv) {
+          EXPECT_EQ(rates[p][2], rates[i][0]);  // the torus wraps around in v
+        }
+        if (shape == 1 && j == 0) {
+          EXPECT_EQ(rates[p][0], 1);  // south pole
+        }
+        if (shape == 1 && j + 1 == nv) {
+          EXPECT_EQ(rates[p][2], 1);  // north pole
+        }
+      }
+    }
+  }
 }
 
 TEST(RenderTest, ClearErrors) {
