@@ -185,7 +185,12 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   stats.diceSeconds = Seconds(tDice, Clock::now());
 
   // --- bin patches into tiles, in patch order (so depth ties resolve the same way always) --
-  const int tileSize = std::min(options.tileSize, std::max(width, height));
+  // Memory per tile stays bounded whatever tileSize asks for: at most kMaxTileSamples samples
+  // (≈ 20 MB of buffers per thread); images do not depend on the tile size.
+  constexpr int kMaxTileSamples = 1 << 18;
+  const int maxTile =
+      std::max(8, int(std::sqrt(double(kMaxTileSamples) / (strata * strata))) - 2 * margin);
+  const int tileSize = std::min({options.tileSize, std::max(width, height), maxTile});
   const int tilesX = (width + tileSize - 1) / tileSize, tilesY = (height + tileSize - 1) / tileSize;
   stats.tiles = tilesX * tilesY;
   std::vector<std::vector<uint32_t>> bins(size_t(tilesX) * tilesY);

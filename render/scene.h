@@ -75,8 +75,8 @@ struct RenderOptions {
   std::string filter = "gaussian";  ///< an OpenImageIO Filter2D name
   float filterWidth = 0.0f;         ///< pixels; 0 means the filter's recommended width
   double shadingRate = 1.0;         ///< target micropolygon edge length, pixels
-  int tileSize = 32;                ///< pixels per tile edge
-  int threads = 0;                  ///< 0: all cores
+  int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
+  int threads = 0;    ///< 0: all cores
 };
 
 /// A linear float RGBA image, premultiplied by alpha (alpha = coverage), rows top to bottom.
