@@ -113,6 +113,9 @@ class BptParser {
       return Fail(reader_.Line(), "expected one integer (the patch count), got " + Describe(tok));
     if (count < 1)
       return Fail(reader_.Line(), "expected a positive patch count, got " + std::to_string(count));
+    if (count > kMaxBptPatches)
+      return Fail(reader_.Line(), "expected at most " + std::to_string(kMaxBptPatches) +
+                                      " patches, got " + std::to_string(count));
 
     // Patches, appended as they are read: a huge declared count costs nothing until its data
     // is actually there.

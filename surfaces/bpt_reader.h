@@ -20,6 +20,10 @@
 
 namespace patchlight {
 
+/// The most patches a .bpt file may declare (a documented limit: a larger count is almost
+/// surely a corrupt header; the teapot has 32).
+inline constexpr long long kMaxBptPatches = 1000000;
+
 /// Parses .bpt text; `displayName` names the source in error messages (e.g. the file name or
 /// "builtin:teapot").
 std::shared_ptr<BezierPatchSet> ReadBptText(std::string_view text, const std::string& displayName,
