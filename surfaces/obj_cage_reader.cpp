@@ -43,9 +43,13 @@ bool ParseInt(std::string_view token, int& value) {
 }
 
 // Built by appending: GCC 12 warns falsely (-Wrestrict, its bug 105329) on "lit" + string&&.
+// Bytes outside printable ASCII become '?' and long tokens are cut, so a binary or non-UTF-8
+// file still gives a short one-line message that cannot drive a terminal.
 std::string Quoted(std::string_view s) {
+  constexpr size_t kMaxQuoted = 40;
   std::string quoted(1, '\'');
-  quoted.append(s);
+  for (char c : s.substr(0, kMaxQuoted)) quoted.push_back(c >= 32 && c < 127 ? c : '?');
+  if (s.size() > kMaxQuoted) quoted.append("...");
   quoted.push_back('\'');
   return quoted;
 }
