@@ -13,6 +13,7 @@
 #include "shading/materials.h"
 #include "surfaces/builtin_models.h"
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cstdio>
@@ -119,9 +120,8 @@ int RunRender(const RenderArgs& args) {
   if (hasCliMaterial && !ParseMaterial(args.material, &cliMaterial, &error))
     return Fail("--material: " + error);
   for (const ObjectDesc& desc : file.objects) {
-    ModelArgs modelArgs{.model = desc.model, .scheme = args.model.scheme.empty()
-                                                          ? desc.scheme
-                                                          : args.model.scheme};
+    ModelArgs modelArgs{.model = desc.model,
+                        .scheme = args.model.scheme.empty() ? desc.scheme : args.model.scheme};
     LoadedModel model = LoadModelFromArgs(modelArgs, &error);
     if (!model.surface) return Fail(error);
     if (!IsBuiltinName(desc.model)) inputs.push_back(desc.model);
@@ -146,15 +146,18 @@ int RunRender(const RenderArgs& args) {
   if (args.seed) options.seed = *args.seed;
   if (args.threads) options.threads = *args.threads;
   if (!args.mode.empty()) options.mode = *ParseRenderMode(args.mode);  // checked by CLI11
-  if (!args.ambient.empty() && !ParseVec3(args.ambient, &scene.ambient, &error))
-    return Fail("--ambient: " + error);
+  if (!args.ambient.empty()) {
+    if (!ParseVec3(args.ambient, &scene.ambient, &error)) return Fail("--ambient: " + error);
+    if (scene.ambient.r < 0.0f || scene.ambient.g < 0.0f || scene.ambient.b < 0.0f)
+      return Fail("--ambient: \"" + args.ambient + "\": expected 3 numbers >= 0 (linear RGB)");
+  }
 
   // 3. The camera: Render frames the scene's bounds unless the file or the command line
   //    places the camera; given pieces (say only --fov) are laid over that framing.
-  const bool fileCamera = file.given.eye || file.given.target || file.given.up ||
-                          file.given.fov || file.given.projection || file.given.orthoHeight;
-  const bool cliCamera = !args.eye.empty() || !args.target.empty() || !args.up.empty() ||
-                         args.fov || args.orthoHeight;
+  const bool fileCamera = file.given.eye || file.given.target || file.given.up || file.given.fov ||
+                          file.given.projection || file.given.orthoHeight;
+  const bool cliCamera =
+      !args.eye.empty() || !args.target.empty() || !args.up.empty() || args.fov || args.orthoHeight;
   if (!fileCamera && !cliCamera) {
     scene.autoCamera = true;
   } else if (!file.given.eye) {
@@ -173,6 +176,15 @@ int RunRender(const RenderArgs& args) {
   if (!args.up.empty() && !ParseVec3(args.up, &scene.camera.up, &error))
     return Fail("--up: " + error);
   if (args.fov) scene.camera.fovDegrees = *args.fov;
+  // The look-at frame must exist, whoever placed the camera (the scene file checks only when it
+  // gives both eye and target): eye ≠ target, up non-zero and not along the view.
+  const glm::dvec3 view = scene.camera.target - scene.camera.eye;
+  if (view == glm::dvec3(0.0)) return Fail("--eye, --target: the camera's eye and target coincide");
+  const double upLength = glm::length(scene.camera.up);
+  if (!(upLength > 0.0) ||
+      glm::length(glm::cross(glm::normalize(view), scene.camera.up / upLength)) < 1e-9)
+    return Fail("--up: expected a non-zero vector not parallel to the view direction, got " +
+                (args.up.empty() ? std::string("the default") : "\"" + args.up + "\""));
   if (args.orthoHeight) {
     scene.camera.projection = Projection::Orthographic;
     scene.camera.orthoHeight = *args.orthoHeight;
@@ -190,7 +202,7 @@ int RunRender(const RenderArgs& args) {
   }
 
   // 5. Where the image goes: never over one of the inputs.
-  std::string output = !args.output.empty()  ? args.output
+  std::string output = !args.output.empty()   ? args.output
                        : !file.output.empty() ? file.output
                                               : DefaultOutput(input);
   for (const std::string& in : inputs)
@@ -226,8 +238,8 @@ CommandRunner AddRenderCommand(CLI::App& app) {
       "Render a model or a JSON scene to an image (.png 8-bit sRGB, .exr linear float, .tif "
       "8-bit sRGB; alpha is coverage). Every visible sample is lit with the exact normal.");
   AddModelOptions(cmd, &args->model, /*modelRequired=*/false);
-  cmd->get_option("model")->description(
-      cmd->get_option("model")->get_description() + "; or a .json scene file");
+  cmd->get_option("model")->description(cmd->get_option("model")->get_description() +
+                                        "; or a .json scene file");
   cmd->add_option("-o,--output", args->output,
                   "Output image; the extension picks the format (default: the model's name "
                   "with .png, e.g. teapot.png)");
@@ -245,8 +257,8 @@ CommandRunner AddRenderCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--mode", args->mode,
                   "What to show (default phong: per-sample lighting with the exact normal)")
-      ->check(CLI::IsMember(std::vector<std::string>(RenderModeNames().begin(),
-                                                     RenderModeNames().end())));
+      ->check(CLI::IsMember(
+          std::vector<std::string>(RenderModeNames().begin(), RenderModeNames().end())));
   cmd->add_option("--light", args->lights,
                   "A light (repeatable; replaces the default pair): point:X,Y,Z[:R,G,B], "
                   "dir:DX,DY,DZ[:R,G,B] or spot:X,Y,Z:DX,DY,DZ[:R,G,B[:cone[:delta[:exp]]]]");
