@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -49,7 +50,10 @@ bool ReadQueries(std::istream& in, const std::string& name, const ModelQueryDoma
     if (patch < 0 || patch >= domain.count) {
       *error = where + domain.unit + " " + a + " is out of range: the model has " +
                std::to_string(domain.count) + " " + domain.unit +
-               (domain.count == 1 ? "" : domain.unit == "patch" ? "es" : "s") + " (0-based)";
+               (domain.count == 1        ? ""
+                : domain.unit == "patch" ? "es"
+                                         : "s") +
+               " (0-based)";
       return false;
     }
     double uv[2];
@@ -85,6 +89,9 @@ int RunEval(const EvalArgs& args) {
   if (args.uvFile.empty() || args.uvFile == "-") {
     if (!ReadQueries(std::cin, "<stdin>", domain, &queries, &error)) return Fail(error);
   } else {
+    std::error_code ec;
+    if (std::filesystem::is_directory(args.uvFile, ec))
+      return Fail(args.uvFile + ": is a directory, expected a file of 'patch u v' lines");
     std::ifstream in(args.uvFile);
     if (!in) return Fail(args.uvFile + ": cannot open for reading");
     if (!ReadQueries(in, args.uvFile, domain, &queries, &error)) return Fail(error);
@@ -94,10 +101,11 @@ int RunEval(const EvalArgs& args) {
   for (const Query& q : queries) {
     SurfaceSample s = domain.evaluate(q.patch, q.uv);
     // 17 significant digits: a double survives the round trip through text.
-    std::printf("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                "%.17g,%.17g,%.17g,%d\n",
-                q.patch, q.uv.x, q.uv.y, s.P.x, s.P.y, s.P.z, s.dPdu.x, s.dPdu.y, s.dPdu.z,
-                s.dPdv.x, s.dPdv.y, s.dPdv.z, s.N.x, s.N.y, s.N.z, s.normalDefined ? 1 : 0);
+    std::printf(
+        "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+        "%.17g,%.17g,%.17g,%d\n",
+        q.patch, q.uv.x, q.uv.y, s.P.x, s.P.y, s.P.z, s.dPdu.x, s.dPdu.y, s.dPdu.z, s.dPdv.x,
+        s.dPdv.y, s.dPdv.z, s.N.x, s.N.y, s.N.z, s.normalDefined ? 1 : 0);
   }
   return std::fflush(stdout) == 0 ? 0 : Fail("cannot write to standard output");
 }
