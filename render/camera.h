@@ -11,6 +11,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include <span>
 #include <vector>
 
 namespace patchlight {
@@ -52,11 +53,20 @@ class Camera {
   double scale_;  // raster pixels per unit of x/depth (perspective) or of x (orthographic)
 };
 
-/// A camera that frames `bounds` for an image of the given aspect (width / height): a
+/// A camera that frames `points` for an image of the given aspect (width / height): a
 /// three-quarter view from the front (−y), right (+x) and above, +z up (models that are y-up,
-/// like Newell's teacup, need an explicit camera), 30° vertical field of view, every corner of
-/// the bounds inside the image with a 5% margin. orthoHeight is set to the same framing.
+/// like Newell's teacup, need an explicit camera), 30° vertical field of view, aimed at the
+/// middle of the points' extent across the view, every point inside the image with an 8%
+/// margin. orthoHeight is set to the same framing.
+CameraDesc FramePoints(std::span<const glm::dvec3> points, double aspect);
+
+/// FramePoints of the 8 corners of `bounds`.
 CameraDesc FrameBounds(const Bounds3& bounds, double aspect);
+
+/// Points on every object's surface (a 5×5 parameter grid per patch, world space): what
+/// FramePoints needs to frame a scene by its surfaces rather than by its control hulls,
+/// which for subdivision cages and curved patches are much larger.
+std::vector<glm::dvec3> FramingPoints(const Scene& scene);
 
 /// Lights for a scene that names none: a white key point light above, left of and behind the
 /// camera (a visible highlight on the near side), and a dimmer cool directional fill from the

@@ -135,7 +135,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   const int width = options.width, height = options.height;
   const Bounds3 bounds = WorldBounds(scene);
   const CameraDesc camDesc =
-      scene.autoCamera ? FrameBounds(bounds, double(width) / height) : scene.camera;
+      scene.autoCamera ? FramePoints(FramingPoints(scene), double(width) / height) : scene.camera;
   const Camera camera(camDesc, width, height);
   std::vector<Light> lights = scene.lights;
   if (lights.empty() && scene.autoLights) lights = DefaultLights(camDesc, bounds);

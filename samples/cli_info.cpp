@@ -15,8 +15,7 @@ namespace {
 void PrintSubdivisionInfo(const SubdivisionSurface& s, std::ostream& out) {
   const SubdivisionInfo& info = s.Info();
   out << "scheme " << SubdivisionSchemeName(s.Options().scheme) << " (approximation levels "
-      << s.Options().approxLevelSmooth << " smooth, " << s.Options().approxLevelSharp
-      << " sharp)\n"
+      << s.Options().approxLevelSmooth << " smooth, " << s.Options().approxLevelSharp << " sharp)\n"
       << info.faces << " faces (" << info.irregularFaces << " irregular)\n"
       << info.extraordinaryVertices << " extraordinary vertices, " << info.boundaryEdges
       << " boundary edges\n"
@@ -31,8 +30,8 @@ int RunInfo(const ModelArgs& args) {
 
   std::cout << model.source << ": " << model.kind << "\n";
   if (auto bezier = std::dynamic_pointer_cast<const BezierPatchSet>(model.surface))
-    std::cout << bezier->DegreeSummary() << ", " << (bezier->AnyRational() ? "rational" : "polynomial")
-              << "\n";
+    std::cout << bezier->DegreeSummary() << ", "
+              << (bezier->AnyRational() ? "rational" : "polynomial") << "\n";
   if (auto subdiv = std::dynamic_pointer_cast<const SubdivisionSurface>(model.surface))
     PrintSubdivisionInfo(*subdiv, std::cout);
   std::cout << FormatModelInfo(AnalyzeModel(*model.surface)) << "\n";

@@ -68,21 +68,6 @@ bool ParseSize(const std::string& text, int* width, int* height, std::string* er
   return true;
 }
 
-// World-space bounds of every object: the 8 corners of each object's bounds, transformed.
-Bounds3 WorldBounds(const Scene& scene) {
-  Bounds3 world;
-  for (const SceneObject& object : scene.objects) {
-    Bounds3 b = object.surface->Bounds();
-    if (b.Empty()) continue;
-    for (int corner = 0; corner < 8; ++corner) {
-      glm::dvec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y,
-                   (corner & 4) ? b.max.z : b.min.z);
-      world.Extend(glm::dvec3(object.worldFromObject * glm::dvec4(p, 1.0)));
-    }
-  }
-  return world;
-}
-
 bool SamePath(const std::string& a, const std::string& b) {
   std::error_code ec;
   return std::filesystem::exists(b, ec) && std::filesystem::equivalent(a, b, ec);
@@ -161,8 +146,7 @@ int RunRender(const RenderArgs& args) {
   if (!fileCamera && !cliCamera) {
     scene.autoCamera = true;
   } else if (!file.given.eye) {
-    const Bounds3 bounds = WorldBounds(scene);
-    CameraDesc frame = FrameBounds(bounds, double(options.width) / options.height);
+    CameraDesc frame = FramePoints(FramingPoints(scene), double(options.width) / options.height);
     if (!file.given.target) scene.camera.target = frame.target;
     if (!file.given.up) scene.camera.up = frame.up;
     if (!file.given.fov) scene.camera.fovDegrees = frame.fovDegrees;
