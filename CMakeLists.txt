@@ -8,6 +8,7 @@ endif()
 
 option(PATCHLIGHT_BUILD_TESTS "Build the unit tests" ON)
 option(PATCHLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark suite in bench/" ON)
+option(PATCHLIGHT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -37,6 +38,10 @@ target_include_directories(patchlight_root INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 
+if(PATCHLIGHT_BUILD_FUZZERS)
+  include(Fuzzing)  # cmake/Fuzzing.cmake: instruments every library added below
+endif()
+
 add_subdirectory(surfaces)
 add_subdirectory(shading)
 add_subdirectory(render)
@@ -48,4 +53,7 @@ if(PATCHLIGHT_BUILD_TESTS)
 endif()
 if(PATCHLIGHT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(PATCHLIGHT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -7,7 +7,7 @@ BUILD_DIR ?= build/release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench clean sanitize fuzz fuzz-smoke
 
 all: build
 
@@ -33,3 +33,38 @@ bench: build
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Sanitizers (issue 7): the unit tests and the bad-input corpus under ASan + UBSan
+# (CMakePresets.json "sanitize", build/sanitize). SANITIZE_FILTER narrows the gtest run.
+SANITIZE_FILTER ?= *
+sanitize: deps
+	cmake --preset sanitize
+	cmake --build --preset sanitize -j $(JOBS)
+	ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  build/sanitize/tests/unit_tests --gtest_filter='$(SANITIZE_FILTER)' --gtest_brief=1
+	ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  python3 tests/bad_inputs/run_bad_inputs.py build/sanitize/patchlight
+
+# Fuzzing (issue 7): each libFuzzer target for FUZZ_SECONDS, seeded from fuzz/corpus/<reader>
+# (copied to build/fuzz/corpus so the repository's seeds stay small). Findings land in
+# build/fuzz/findings. Needs clang (scripts/install-deps.sh installs it).
+FUZZ_SECONDS ?= 300
+FUZZERS := bpt_reader:bpt obj_cage_reader:obj scene_file:scene
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	@mkdir -p build/fuzz/findings
+	@set -e; for pair in $(FUZZERS); do \
+	  name=$${pair%%:*}; seeds=$${pair##*:}; \
+	  mkdir -p build/fuzz/corpus/$$seeds; cp -n fuzz/corpus/$$seeds/* build/fuzz/corpus/$$seeds/; \
+	  echo "fuzz_$$name: $(FUZZ_SECONDS) s"; \
+	  build/fuzz/fuzz/fuzz_$$name build/fuzz/corpus/$$seeds -max_total_time=$(FUZZ_SECONDS) \
+	    -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	    -artifact_prefix=build/fuzz/findings/$$name- >build/fuzz/findings/$$name.log 2>&1 \
+	    || { tail -n 40 build/fuzz/findings/$$name.log; exit 1; }; \
+	  grep -E '^(Done|stat::number_of_executed_units)' build/fuzz/findings/$$name.log || true; \
+	done
+
+# The 30-second smoke run of each fuzzer that `make test` includes when clang is available.
+fuzz-smoke:
+	$(MAKE) fuzz FUZZ_SECONDS=30

@@ -15,7 +15,8 @@ packages=(
   nlohmann-json3-dev  # scene files
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core   # the font OpenImageIO's render_text uses for labels
-  python3 python3-matplotlib  # convergence plots of the normal study
+  python3 python3-matplotlib  # convergence plots of the normal study; the bad-input runner
+  clang libclang-rt-14-dev    # libFuzzer and sanitizer runtimes for make fuzz (clang++ -fsanitize=fuzzer)
 )
 
 missing=()

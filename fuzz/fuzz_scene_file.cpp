@@ -1,0 +1,35 @@
+// libFuzzer target: the scene (JSON) reader on arbitrary bytes.
+//
+// Properties beyond "no crash, no sanitizer report, no exception": a failure comes with a
+// one-line message naming the source; a success stays within the documented render limits.
+#include "render/scene_file.h"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace patchlight;
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  std::string error;
+  std::optional<SceneFile> scene = ReadSceneText(text, "fuzz.json", "base", &error);
+  if (!scene) {
+    if (!error.starts_with("fuzz.json") || error.find('\n') != std::string::npos) std::abort();
+    return 0;
+  }
+  const RenderOptions& o = scene->options;
+  if (o.width < 1 || o.width > 16384 || o.height < 1 || o.height > 16384 || o.samplesPerPixel < 1 ||
+      o.samplesPerPixel > 1024)
+    std::abort();
+  for (const ObjectDesc& object : scene->objects) {
+    if (object.material < 0 || size_t(object.material) >= scene->scene.materials.size())
+      std::abort();
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r)
+        if (!std::isfinite(object.worldFromObject[c][r])) std::abort();
+  }
+  return 0;
+}
