@@ -26,6 +26,14 @@ target_sources(surfaces PRIVATE
   subdivision_surface.cpp
 )
 
+# CAD input: B-spline / NURBS surfaces converted to Bézier patches, OBJ free-form surfaces, and
+# a PatchSet concatenating several (an OBJ with both faces and free-form surfaces).
+target_sources(surfaces PRIVATE
+  bspline.cpp
+  obj_freeform_reader.cpp
+  composite_patch_set.cpp
+)
+
 # Mesh-derived normals (welded grids per patch, the vertex-normal estimators) and the
 # normal-accuracy study over them.
 target_sources(surfaces PRIVATE

@@ -3,12 +3,17 @@
 
 #include "surfaces/bpt_reader.h"
 #include "surfaces/builtin_models.h"
+#include "surfaces/composite_patch_set.h"
 #include "surfaces/obj_cage_reader.h"
+#include "surfaces/obj_freeform_reader.h"
 #include "surfaces/subdivision_surface.h"
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <system_error>
 
 namespace patchlight {
@@ -43,9 +48,75 @@ bool CheckReadableFile(const std::string& path, std::string* error) {
   return true;
 }
 
+// An OBJ file: polygon faces become a subdivision cage, free-form surfaces (cstype/surf)
+// Bézier patches; a file with both gives both, faces first. A file with no free-form statement
+// goes to the cage reader alone, exactly as before free-form support.
+LoadedModel LoadObj(const std::string& spec, const ModelLoadOptions& options, std::string* error) {
+  LoadedModel model;
+  model.source = spec;
+  SubdivisionOptions subdiv;
+  if (options.scheme.empty()) {
+    subdiv.scheme = SchemeFromFileName(spec);
+  } else if (auto scheme = ParseSubdivisionScheme(options.scheme)) {
+    subdiv.scheme = *scheme;
+  } else {
+    *error =
+        "unknown subdivision scheme '" + options.scheme + "': expected catmark, loop or bilinear";
+    return model;
+  }
+  const std::string subdivKind =
+      "subdivision (" + std::string(SubdivisionSchemeName(subdiv.scheme)) + ")";
+
+  std::ifstream in(spec, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) {
+    *error = spec + ": cannot read file";
+    return model;
+  }
+  if (!ObjHasFreeformStatements(text.str())) {
+    std::optional<ObjCage> cage = ReadObjCageText(text.str(), spec, *error);
+    if (!cage) return model;
+    model.surface = SubdivisionSurface::Create(*cage, subdiv, *error);
+    model.kind = subdivKind;
+    return model;
+  }
+
+  std::optional<ObjFreeformModel> freeform = ReadObjFreeformText(text.str(), spec, *error);
+  if (!freeform) return model;
+  std::shared_ptr<const PatchSet> faces;
+  if (freeform->numFaces > 0) {
+    std::optional<ObjCage> cage = ReadObjCageText(freeform->polygonText, spec, *error);
+    if (!cage) return model;
+    faces = SubdivisionSurface::Create(*cage, subdiv, *error);
+    if (!faces) return model;
+  }
+  const std::string surfKind = "bezier (" + std::to_string(freeform->numSurfaces) +
+                               " OBJ free-form surface" + (freeform->numSurfaces == 1 ? "" : "s") +
+                               ")";
+  if (freeform->patches->NumPatches() == 0) {
+    if (!faces) {
+      *error = spec + ": no surfaces or faces (expected surf or f statements)";
+      return model;
+    }
+    model.surface = faces;
+    model.kind = subdivKind;
+  } else if (!faces) {
+    model.surface = freeform->patches;
+    model.kind = surfKind;
+  } else {
+    model.surface = std::make_shared<CompositePatchSet>(
+        std::vector<std::shared_ptr<const PatchSet>>{faces, freeform->patches});
+    model.kind = subdivKind + " + " + surfKind;
+  }
+  return model;
+}
+
 }  // namespace
 
-std::vector<std::string> SubdivisionSchemeNames() { return {"catmark", "loop", "bilinear"}; }
+std::vector<std::string> SubdivisionSchemeNames() {
+  return {"catmark", "loop", "bilinear"};
+}
 
 LoadedModel LoadModel(const std::string& spec, const ModelLoadOptions& options,
                       std::string* error) {
@@ -64,23 +135,7 @@ LoadedModel LoadModel(const std::string& spec, const ModelLoadOptions& options,
     model.kind = "bezier";
     return model;
   }
-  if (ext == ".obj") {
-    SubdivisionOptions subdiv;
-    if (options.scheme.empty()) {
-      subdiv.scheme = SchemeFromFileName(spec);
-    } else if (auto scheme = ParseSubdivisionScheme(options.scheme)) {
-      subdiv.scheme = *scheme;
-    } else {
-      *error = "unknown subdivision scheme '" + options.scheme +
-               "': expected catmark, loop or bilinear";
-      return model;
-    }
-    std::optional<ObjCage> cage = ReadObjCageFile(spec, *error);
-    if (!cage) return model;
-    model.surface = SubdivisionSurface::Create(*cage, subdiv, *error);
-    model.kind = "subdivision (" + std::string(SubdivisionSchemeName(subdiv.scheme)) + ")";
-    return model;
-  }
+  if (ext == ".obj") return LoadObj(spec, options, error);
   *error = spec + ": unknown model format '" + ext +
            "': expected .bpt (Bezier patches), .obj (subdivision cage) or builtin:NAME";
   return model;

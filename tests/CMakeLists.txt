@@ -31,6 +31,11 @@ target_sources(unit_tests PRIVATE
   obj_cage_reader_test.cpp
   subdivision_surface_test.cpp
 )
+# B-spline / NURBS conversion and OBJ free-form surfaces.
+target_sources(unit_tests PRIVATE
+  bspline_test.cpp
+  obj_freeform_reader_test.cpp
+)
 # Mesh-derived normals and the normal-accuracy study (its JSON is checked with nlohmann-json).
 target_sources(unit_tests PRIVATE
   mesh_normals_test.cpp

@@ -1,0 +1,348 @@
+// OBJ free-form surfaces: files written by the tests (a bicubic patch, a multi-span surface, a
+// rational sphere, a NURBS cylinder with repeated knots, a file with faces too) load to the right
+// points and normals, and each class of bad input gives its one-line message.
+#include "surfaces/obj_freeform_reader.h"
+
+#include "surfaces/bspline.h"
+#include "surfaces/composite_patch_set.h"
+#include "surfaces/model_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace patchlight {
+namespace {
+
+// Writes `text` under the test output folder and returns the path.
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const std::filesystem::path dir = std::filesystem::path(PATCHLIGHT_TEST_OUTPUT_DIR) / "freeform";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::shared_ptr<const BezierPatchSet> LoadPatches(const std::string& path, std::string* kind) {
+  std::string error;
+  LoadedModel model = LoadModel(path, {}, &error);
+  EXPECT_TRUE(model.surface) << error;
+  if (kind) *kind = model.kind;
+  return std::dynamic_pointer_cast<const BezierPatchSet>(model.surface);
+}
+
+std::string V(const glm::dvec3& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "v " << p.x << " " << p.y << " " << p.z << "\n";
+  return s.str();
+}
+
+std::string V(const glm::dvec3& p, double w) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "v " << p.x << " " << p.y << " " << p.z << " " << w << "\n";
+  return s.str();
+}
+
+std::string Indices(int first, int count) {
+  std::string s;
+  for (int k = 0; k < count; ++k) s.append(" ").append(std::to_string(first + k));
+  return s;
+}
+
+// The rational quadratic unit circle in 4 quarter arcs: 9 points, corners weighted √2/2.
+const double kCorner = std::sqrt(0.5);
+const glm::dvec2 kCircle[9] = {{1, 0},   {1, 1},  {0, 1},  {-1, 1}, {-1, 0},
+                               {-1, -1}, {0, -1}, {1, -1}, {1, 0}};
+double CircleWeight(int k) {
+  return k % 2 ? kCorner : 1.0;
+}
+
+TEST(ObjFreeformReaderTest, SingleBicubicPatchMatchesBezierPatchExactly) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> coord(-3.0, 3.0);
+  std::vector<glm::dvec3> points;
+  std::string text = "# one bicubic patch\no patch\ng patch\ns 1\nusemtl red\nmtllib m.mtl\n";
+  for (int k = 0; k < 16; ++k) {
+    points.emplace_back(coord(rng), coord(rng), coord(rng));
+    text += V(points.back());
+    text += "vt 0.5 0.5\nvn 0 0 1\n";
+  }
+  text += "cstype bezier\ndeg 3 3\nsurf 0 1 0 1" + Indices(1, 16) + "\nparm u 0 1\nend\n";
+  std::string kind;
+  const auto set = LoadPatches(WriteFile("bicubic.obj", text), &kind);
+  ASSERT_TRUE(set);
+  EXPECT_EQ(kind, "bezier (1 OBJ free-form surface)");
+  ASSERT_EQ(set->NumPatches(), 1);
+  const BezierPatch expected(3, 3, points);
+  EXPECT_EQ(set->Patch(0).Points(), points);  // row-major with u fastest, as written
+  EXPECT_FALSE(set->Patch(0).IsRational());
+  for (int k = 0; k < 50; ++k) {
+    const glm::dvec2 uv(std::uniform_real_distribution<double>(0, 1)(rng),
+                        std::uniform_real_distribution<double>(0, 1)(rng));
+    const SurfaceSample a = set->EvaluateOne(0, uv);
+    const SurfaceSample b = expected.EvaluateOne(uv);
+    EXPECT_EQ(a.P, b.P);
+    EXPECT_EQ(a.N, b.N);
+  }
+}
+
+TEST(ObjFreeformReaderTest, MultiSpanBezierIsOnePatchPerSpanAndC0) {
+  // 2 spans of degree 3 in u (7 points), 1 span of degree 2 in v (3 points): 21 points, read
+  // with negative indices and a continued line.
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> coord(-1.0, 1.0);
+  std::vector<glm::dvec3> points;
+  std::string text;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 7; ++j) {
+      points.emplace_back(j + 0.2 * coord(rng), i + 0.2 * coord(rng), coord(rng));
+      text += V(points.back());
+    }
+  text += "cstype bezier\ndeg 3 2\nsurf 0 2 0 1 \\\n";
+  for (int k = -21; k <= -1; ++k)
+    text.append(" ").append(std::to_string(k)).append(k == -11 ? " \\\n" : "");
+  text += "\nparm u 0 1 2\nparm v 0 1\nend\n";
+  const auto set = LoadPatches(WriteFile("multispan.obj", text), nullptr);
+  ASSERT_TRUE(set);
+  ASSERT_EQ(set->NumPatches(), 2);
+  for (int span = 0; span < 2; ++span)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j)
+        EXPECT_EQ(set->Patch(span).Point(i, j), points[i * 7 + 3 * span + j]);
+  // C0: the shared edge u = 1 of span 0 is u = 0 of span 1. 1e-14: both are Bernstein sums of
+  // the same three points with weights exactly 0 or 1.
+  for (double v : {0.0, 0.25, 0.6, 1.0}) {
+    const glm::dvec3 a = set->EvaluateOne(0, {1.0, v}).P;
+    const glm::dvec3 b = set->EvaluateOne(1, {0.0, v}).P;
+    EXPECT_LT(glm::length(a - b), 1e-14);
+  }
+}
+
+TEST(ObjFreeformReaderTest, RationalBezierSphereHasUnitPointsAndRadialNormals) {
+  // A surface of revolution: the semicircle from the south to the north pole (2 quarter arcs)
+  // swept around the full circle (4 quarter arcs), rat bezier, degree 2×2, 9×5 points.
+  const glm::dvec2 profile[5] = {{0, -1}, {1, -1}, {1, 0}, {1, 1}, {0, 1}};  // (r, z)
+  std::string text = "cstype rat bezier\ndeg 2 2\n";
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 9; ++j)
+      text +=
+          V(glm::dvec3(profile[i].x * kCircle[j], profile[i].y), CircleWeight(i) * CircleWeight(j));
+  text += "surf 0 4 0 2" + Indices(1, 45) + "\nparm u 0 1 2 3 4\nparm v 0 1 2\nend\n";
+  const auto set = LoadPatches(WriteFile("sphere.obj", text), nullptr);
+  ASSERT_TRUE(set);
+  ASSERT_EQ(set->NumPatches(), 8);
+  EXPECT_TRUE(set->AnyRational());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int patch = 0; patch < 8; ++patch) {
+    for (int k = 0; k < 40; ++k) {
+      // Include the poles (v = 0 or 1 on alternate patches), where the normal is a limit.
+      const glm::dvec2 uv(unit(rng), k == 0 ? (patch % 2 ? 1.0 : 0.0) : unit(rng));
+      const SurfaceSample s = set->EvaluateOne(patch, uv);
+      // 1e-14: a rational quadratic reproduces the circle to rounding (~20 flops).
+      EXPECT_NEAR(glm::length(s.P), 1.0, 1e-14);
+      ASSERT_TRUE(s.normalDefined);
+      // Outward (u around +z counter-clockwise, v upward: Su × Sv points out). 1e-9: at the
+      // poles the normal is a second-derivative limit, computed with a relative step.
+      EXPECT_LT(glm::length(s.N - s.P / glm::length(s.P)), 1e-9) << patch << " " << uv.y;
+    }
+  }
+}
+
+// The classic NURBS cylinder: the 9-point circle (knots 0 0 0 1 1 2 2 3 3 4 4 4, interior
+// knots doubled) × a line of height 2.
+std::string CylinderText(const std::string& range) {
+  std::string text = "cstype rat bspline\ndeg 2 1\n";
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 9; ++j) text += V(glm::dvec3(kCircle[j], 2.0 * i), CircleWeight(j));
+  text +=
+      "surf " + range + Indices(1, 18) + "\nparm u 0 0 0 1 1 2 2 3 3 4 4 4\nparm v 0 0 1 1\nend\n";
+  return text;
+}
+
+TEST(ObjFreeformReaderTest, NurbsCylinderWithRepeatedKnotsHasRadiusOneAndRadialNormals) {
+  const auto set = LoadPatches(WriteFile("cylinder.obj", CylinderText("0 4 0 1")), nullptr);
+  ASSERT_TRUE(set);
+  ASSERT_EQ(set->NumPatches(), 4);  // one per quarter arc
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int patch = 0; patch < 4; ++patch) {
+    for (int k = 0; k < 50; ++k) {
+      const SurfaceSample s = set->EvaluateOne(patch, {unit(rng), unit(rng)});
+      const glm::dvec2 xy(s.P.x, s.P.y);
+      EXPECT_NEAR(glm::length(xy), 1.0, 1e-14);  // as for the sphere
+      EXPECT_GE(s.P.z, 0.0);
+      EXPECT_LE(s.P.z, 2.0);
+      // Radial and outward; 1e-13: a normalized cross product of O(1) derivatives.
+      EXPECT_LT(glm::length(s.N - glm::dvec3(xy, 0.0)), 1e-13);
+    }
+  }
+}
+
+TEST(ObjFreeformReaderTest, SurfRangeInsideTheKnotsIsHonouredExactly) {
+  std::string error;
+  const auto model = ReadObjFreeformText(CylinderText("0.5 3.5 0.25 1"), "c.obj", error);
+  ASSERT_TRUE(model) << error;
+  ASSERT_EQ(model->patches->NumPatches(), 4);  // [0.5,1] [1,2] [2,3] [3,3.5] × [0.25,1]
+  // The same cylinder built by hand and evaluated by de Boor at the range's corners.
+  BSplineSurface b;
+  b.degreeU = 2;
+  b.degreeV = 1;
+  b.numU = 9;
+  b.numV = 2;
+  b.knotsU = {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4};
+  b.knotsV = {0, 0, 1, 1};
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 9; ++j) {
+      b.points.emplace_back(kCircle[j], 2.0 * i);
+      b.weights.push_back(CircleWeight(j));
+    }
+  // 1e-14 × size 2√2: a few dozen flops.
+  const double tol = 1e-14 * 3.0;
+  EXPECT_LT(glm::length(model->patches->EvaluateOne(0, {0, 0}).P - EvaluateBSpline(b, 0.5, 0.25).P),
+            tol);
+  EXPECT_LT(glm::length(model->patches->EvaluateOne(3, {1, 1}).P - EvaluateBSpline(b, 3.5, 1.0).P),
+            tol);
+  EXPECT_NEAR(model->patches->EvaluateOne(0, {0, 0}).P.z, 0.5, tol);
+}
+
+TEST(ObjFreeformReaderTest, FacesAndSurfacesInOneFileLoadBoth) {
+  // A quad cage (4×4 grid of faces) and a bilinear patch, sharing one vertex list.
+  std::string text;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) text += V(glm::dvec3(j, i, 0));
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const int a = i * 5 + j + 1;
+      text.append("f");
+      for (int corner : {a, a + 1, a + 6, a + 5}) text.append(" ").append(std::to_string(corner));
+      text.append("\n");
+    }
+  text += V({0, 0, 5}) + V({1, 0, 5}) + V({0, 1, 5}) + V({1, 1, 6});
+  text += "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 -4 -3 -2 -1\nend\n";
+  std::string error;
+  LoadedModel model = LoadModel(WriteFile("mixed.obj", text), {}, &error);
+  ASSERT_TRUE(model.surface) << error;
+  EXPECT_EQ(model.kind, "subdivision (catmark) + bezier (1 OBJ free-form surface)");
+  const auto composite = std::dynamic_pointer_cast<const CompositePatchSet>(model.surface);
+  ASSERT_TRUE(composite);
+  ASSERT_EQ(composite->NumParts(), 2);
+  const int faces = composite->Part(0)->NumPatches();
+  EXPECT_EQ(faces, 16);
+  ASSERT_EQ(model.surface->NumPatches(), faces + 1);
+  // The last patch is the bilinear one: its centre is the mean of the four corners.
+  EXPECT_EQ(model.surface->EvaluateOne(faces, {0.5, 0.5}).P, glm::dvec3(0.5, 0.5, 5.25));
+  // A face patch lies in the plane z = 0 (the cage is flat).
+  EXPECT_NEAR(model.surface->EvaluateOne(5, {0.5, 0.5}).P.z, 0.0, 1e-12);
+}
+
+TEST(ObjFreeformReaderTest, PlainPolygonFilesHaveNoFreeformStatements) {
+  EXPECT_FALSE(ObjHasFreeformStatements("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n# surf\n"));
+  EXPECT_TRUE(ObjHasFreeformStatements("v 0 0 0\n  cstype bezier\n"));
+}
+
+TEST(ObjFreeformReaderTest, CurvesAreSkipped) {
+  std::string error;
+  const auto model = ReadObjFreeformText(
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvp 0.5 0.5\ncstype bspline\ndeg 1\n"
+      "curv 0 1 1 2\nparm u 0 0 1 1\nend\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 0 1 1\n"
+      "parm v 0 0 1 1\nend\n",
+      "c.obj", error);
+  ASSERT_TRUE(model) << error;
+  EXPECT_EQ(model->numSurfaces, 1);
+  EXPECT_EQ(model->patches->NumPatches(), 1);
+}
+
+const char kQuad[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0 0\n";  // the 4th has weight 0
+
+TEST(ObjFreeformReaderTest, EachBadInputGivesItsMessage) {
+  const std::string q = kQuad;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {q + "cstype cardinal\n",
+       "bad.obj:5: expected cstype [rat] bezier|bspline, got 'cardinal' (cardinal, taylor and "
+       "bmatrix are not supported)"},
+      {q + "cstype rational bezier\n",
+       "bad.obj:5: expected cstype [rat] bezier|bspline, got 'rational bezier'"},
+      {q + "cstype bezier\ndeg 0 1\n", "bad.obj:6: expected a degree in 1..15, got '0'"},
+      {q + "cstype bezier\ndeg 3 16\n", "bad.obj:6: expected a degree in 1..15, got '16'"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3\nend\n",
+       "bad.obj:7: expected 4 control points for 1×1 bezier spans of degree 1 1 (2×2), got 3"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 2 0 1 1 2 3 4\nparm u 0 1 2\nend\n",
+       "bad.obj:7: expected 6 control points for 2×1 bezier spans of degree 1 1 (3×2), got 4"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 0 1 1 2\nparm v 0 0 1 1\n"
+           "end\n",
+       "bad.obj:7: expected 6 control points for bspline knot vectors of 5 and 4 values at "
+       "degree 1 1 (3×2), got 4"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 0 1\nparm v 0 0 1 1\nend\n",
+       "bad.obj:8: parm u has 3 knots, expected at least 2·(degree+1) = 4"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 1 0 1\n",
+       "bad.obj:8: parm u decreases at value 3 (0 after 1), expected non-decreasing values"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 0 1 1\nparm v 0 0 0 1\n"
+           "end\n",
+       "bad.obj:9: v knot value 0.000000 is repeated 3 times, expected at most degree + 1 = 2"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm v 0 0 1 1\nend\n",
+       "bad.obj:7: bspline surface without parm u (expected its knot vector before 'end')"},
+      {q + "cstype rat bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:7: control point 4 (the v on line 4) has weight 0, expected a weight > 0"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1.5 0 1 1 2 3 4\nparm u 0 0 1 1\nparm v 0 0 1 1\n"
+           "end\n",
+       "bad.obj:7: parameter range 0 1.5 0 1 is outside the surface's domain [0,1]×[0,1] given "
+       "by its parm lists"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 5\nend\n",
+       "bad.obj:7: control point index 5 out of range (4 vertices)"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 -5\nend\n",
+       "bad.obj:7: relative vertex index -5 reaches before the first vertex (4 defined so far)"},
+      {q + "deg 1 1\nsurf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:6: surf before cstype (expected cstype [rat] bezier|bspline)"},
+      {q + "cstype bezier\nsurf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:6: surf before deg (expected deg du dv)"},
+      {q + "cstype bezier\ndeg 3\nsurf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:7: a surface needs two degrees, the deg on line 6 gave one (expected deg du dv)"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\n",
+       "bad.obj:8: unexpected end of file: expected 'end' for the surf on line 7"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nsurf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:8: expected 'end' for the surf on line 7 before 'surf'"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\ntrim 0 1 1\nend\n",
+       "bad.obj:8: trimming curves are not supported ('trim'): the surface would render "
+       "untrimmed; remove its trim, hole, scrv and sp statements to render it whole"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 1 0 0 1 1 2 3 4\nend\n",
+       "bad.obj:7: expected s0 < s1 and t0 < t1, got 1 0 0 1"},
+      {q + "cstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u 0 1 1\nend\n",
+       "bad.obj:8: bezier parm u repeats 1, expected strictly increasing span boundaries"},
+      {q + "parm u 0 1\n", "bad.obj:5: parm outside a surf ... end body"},
+      {q + "end\n", "bad.obj:5: 'end' without a surf, curv or curv2 to close"},
+      {q + "cstype bezier\nfoo 1 2\n",
+       "bad.obj:6: unknown statement 'foo' (expected v, f, cstype, deg, surf, parm, end, vt, vn, "
+       "g, o, s, ...)"},
+      {"v 0 0 nan\n", "bad.obj:1: expected a finite number, got 'nan'"},
+      {"v 0 0\n", "bad.obj:1: expected 3 or 4 numbers (x y z [w]), got 2"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::string error;
+    EXPECT_FALSE(ReadObjFreeformText(text, "bad.obj", error)) << text;
+    EXPECT_EQ(error, expected) << text;
+  }
+}
+
+TEST(ObjFreeformReaderTest, PolygonTextKeepsLineNumbersForTheCageReader) {
+  std::string error;
+  const auto model = ReadObjFreeformText(
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\ncstype bezier\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nend\n"
+      "f 1 2 \\\n 4 3\n",
+      "p.obj", error);
+  ASSERT_TRUE(model) << error;
+  EXPECT_EQ(model->numFaces, 1);
+  EXPECT_EQ(model->polygonText, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n\n\n\n\nf 1 2   4 3\n\n\n");
+}
+
+}  // namespace
+}  // namespace patchlight
