@@ -150,12 +150,13 @@ std::vector<Light> DefaultLights(const CameraDesc& camera, const Bounds3& bounds
   const glm::dvec3 right = glm::normalize(glm::cross(-toEye, up));
   const glm::dvec3 camUp = glm::cross(right, -toEye);
 
-  // Key: a point light well up and to the left of the camera, so the forms read from their
-  // shading gradient and the specular highlight sits on the upper left of surfaces facing the
-  // viewer instead of in their middle.
+  // Key: a point light to the left of the camera and a little above its line of sight. The
+  // framed view already looks down 30°, so a key much higher than the camera would put the
+  // highlight (where N ≈ H = (L+V)/|L+V|) on surfaces facing steeply up, such as the teapot's
+  // lid; here it falls on the upper left of the body, and the forms read from the gradient.
   Light key;
   key.type = LightType::Point;
-  key.position = glm::vec3(target + distance * (0.8 * toEye - 0.6 * right + 0.5 * camUp));
+  key.position = glm::vec3(target + distance * (0.8 * toEye - 0.8 * right + 0.1 * camUp));
   key.intensity = glm::vec3(0.85f);
   // Fill: a dim, slightly cool directional light from the right and a little below, so the
   // side turned away from the key is not black.
