@@ -26,6 +26,11 @@ target_sources(unit_tests PRIVATE
   image_io_test.cpp
 )
 
+# Golden images.
+target_sources(unit_tests PRIVATE
+  golden_test.cpp
+)
+
 # Subdivision surfaces.
 target_sources(unit_tests PRIVATE
   obj_cage_reader_test.cpp
