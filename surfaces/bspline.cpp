@@ -134,6 +134,8 @@ std::string Describe(const char* dir, const std::vector<double>& T, int n, int p
       return std::string(dir) + " knot value " + std::to_string(t) + " is repeated " +
              std::to_string(std::count(T.begin(), T.end(), t)) + " times, expected at most " +
              "degree + 1 = " + std::to_string(p + 1);
+  if (!std::isfinite(T.back() - T.front()))
+    return std::string(dir) + " knot vector spans more than a double can hold";
   if (!(T[p] < T[n]))
     return std::string(dir) + " knot vector has an empty domain (value " + std::to_string(p + 1) +
            " equals value " + std::to_string(n + 1) + ")";

@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <span>
 #include <sstream>
 #include <utility>
@@ -384,10 +385,12 @@ class Parser {
                                  " out of range (" + std::to_string(points_.size()) + " vertices)");
       b.points.push_back(points_[v]);
       if (s.rational) {
-        if (!(weights_[v] > 0.0))
+        // ≥ the smallest normal double, so no weight of the refined net underflows to 0.
+        if (!(weights_[v] >= std::numeric_limits<double>::min()))
           return Error(s.line, "control point " + std::to_string(k + 1) + " (the v on line " +
                                    std::to_string(vertexLines_[v]) + ") has weight " +
-                                   Num(weights_[v]) + ", expected a weight > 0");
+                                   Num(weights_[v]) + ", expected a weight > 0" +
+                                   (weights_[v] > 0.0 ? " (and not subnormal)" : ""));
         b.weights.push_back(weights_[v]);
       }
     }
@@ -405,6 +408,14 @@ class Parser {
                                Num(b.VMax()) + "] given by its parm lists");
 
     BezierConversion conversion = BSplineToBezier(b, s.s0, s.s1, s.t0, s.t1);
+    // Weights stay finite and positive (convex combinations); w·P can overflow for points and
+    // weights near the double range, which would put infinities into the patches.
+    for (const BezierPatch& p : conversion.patches)
+      for (const glm::dvec3& x : p.Points())
+        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+          return Error(s.line,
+                       "control points times weights overflow a double; expected "
+                       "coordinates and weights whose products are finite");
     for (BezierPatch& p : conversion.patches) {
       model_.patches->Add(std::move(p));
       model_.patchSurface.push_back(index);

@@ -323,6 +323,17 @@ TEST(ObjFreeformReaderTest, EachBadInputGivesItsMessage) {
       {q + "cstype bezier\nfoo 1 2\n",
        "bad.obj:6: unknown statement 'foo' (expected v, f, cstype, deg, surf, parm, end, vt, vn, "
        "g, o, s, ...)"},
+      {"v 0 0 0 1e-310\nv 1 0 0\nv 0 1 0\nv 1 1 0\ncstype rat bezier\ndeg 1 1\n"
+       "surf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:7: control point 1 (the v on line 1) has weight 1e-310, expected a weight > 0 "
+       "(and not subnormal)"},
+      {"v 1e300 0 0 1e300\nv 1 0 0\nv 0 1 0\nv 1 1 0\ncstype rat bezier\ndeg 1 1\n"
+       "surf 0 1 0 1 1 2 3 4\nend\n",
+       "bad.obj:7: control points times weights overflow a double; expected coordinates and "
+       "weights whose products are finite"},
+      {q + "cstype bspline\ndeg 1 1\nsurf 0 1 0 1 1 2 3 4\nparm u -1e308 -1e308 1e308 1e308\n"
+           "parm v 0 0 1 1\nend\n",
+       "bad.obj:8: u knot vector spans more than a double can hold"},
       {"v 0 0 nan\n", "bad.obj:1: expected a finite number, got 'nan'"},
       {"v 0 0\n", "bad.obj:1: expected 3 or 4 numbers (x y z [w]), got 2"},
   };
