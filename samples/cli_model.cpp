@@ -26,10 +26,11 @@ void AddModelOptions(CLI::App* cmd, ModelArgs* args, bool modelRequired) {
   std::string builtins;
   for (const std::string& name : BuiltinModelNames())
     builtins += (builtins.empty() ? "" : ", ") + name;
-  CLI::Option* model =
-      cmd->add_option("model", args->model,
-                      "Model: a .bpt Bezier patch file, an .obj subdivision cage, or one of " +
-                          builtins + (modelRequired ? "" : " (default: builtin:teapot)"));
+  CLI::Option* model = cmd->add_option(
+      "model", args->model,
+      "Model: a .bpt Bezier patch file, an .obj file (a subdivision cage and/or free-form "
+      "Bezier/B-spline/NURBS surfaces), or one of " +
+          builtins + (modelRequired ? "" : " (default: builtin:teapot)"));
   if (modelRequired) model->required();
   cmd->add_option("--scheme", args->scheme,
                   "Subdivision scheme for .obj cages: catmark, loop or bilinear (default: from "
