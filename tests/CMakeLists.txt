@@ -58,6 +58,11 @@ target_link_libraries(unit_tests PRIVATE render surfaces shading GTest::gtest_ma
                       patchlight_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
+# Legal but nasty geometry renders without NaN (issue 7).
+target_sources(unit_tests PRIVATE
+  nasty_geometry_test.cpp
+)
+
 # Bad input end to end: the program on every malformed file of tests/bad_inputs/cases.txt
 # (exit status, one-line message, no output written or replaced).
 find_package(Python3 COMPONENTS Interpreter)
