@@ -15,6 +15,10 @@ target_sources(render PRIVATE
 target_sources(render PRIVATE
   scene_file.cpp
 )
+# The error heat map (colour map and colour bar) of the Error mode.
+target_sources(render PRIVATE
+  error_map.cpp
+)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
   PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb

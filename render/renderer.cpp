@@ -3,6 +3,7 @@
 
 #include "render/camera.h"
 #include "render/dicer.h"
+#include "render/error_map.h"
 #include "render/film.h"
 #include "render/rasterizer.h"
 #include "render/sample_shading.h"
@@ -47,6 +48,8 @@ bool Validate(const Scene& scene, const RenderOptions& o, std::string* error) {
   if (o.threads < 0) return fail("threads: expected 0 (all cores) or more");
   if (!std::isfinite(o.filterWidth) || o.filterWidth < 0.0f)
     return fail("filter width: expected 0 (the filter's own) or a positive number of pixels");
+  if (!(o.maxErrorDegrees >= 0.0) || !std::isfinite(o.maxErrorDegrees))
+    return fail("max error: expected 0 (the largest visible) or a positive number of degrees");
   if (scene.materials.empty()) return fail("scene has no materials");
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& obj = scene.objects[i];
@@ -108,6 +111,8 @@ const char* ModeName(RenderMode m) {
       return "depth";
     case RenderMode::Patch:
       return "patch";
+    case RenderMode::Error:
+      return "error";
   }
   return "?";
 }
@@ -121,6 +126,8 @@ std::string DescribeRender(const RenderOptions& o) {
     << strata * strata << " samples/pixel, filter " << o.filter;
   if (o.filterWidth > 0.0f) s << " width " << o.filterWidth;
   s << ", shading rate " << o.shadingRate << " px, seed " << o.seed;
+  if (ModeShadesMesh(o.mode))
+    s << ", mesh normals " << NormalMethodName(o.meshNormals) << " at level " << o.meshLevel;
   return s.str();
 }
 
@@ -139,7 +146,8 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   const Camera camera(camDesc, width, height);
   std::vector<Light> lights = scene.lights;
   if (lights.empty() && scene.autoLights) lights = DefaultLights(camDesc, bounds);
-  const ShadingSetup setup = MakeShadingSetup(scene, camera, options.mode, lights);
+  ShadingSetup setup;
+  if (!MakeShadingSetup(scene, camera, options, lights, &setup, error)) return Image{};
 
   const int strata = std::max(1, int(std::lround(std::sqrt(double(options.samplesPerPixel)))));
   const int margin = filter.Margin();
@@ -151,7 +159,8 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
       glm::length(camDesc.eye - bounds.Center()) + glm::length(bounds.Diagonal());
   dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);
   const float nearDepth = float(dice.nearDepth);
-  dice.keepWorld = ModeShadesMesh(options.mode);
+  // The mesh modes read their normals from setup.meshes, not from the diced grid.
+  dice.keepWorld = false;
 
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   stats.threads = arena.max_concurrency();
@@ -174,7 +183,6 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         const SceneObject& obj = scene.objects[refs[i].object];
         kept[i] = DicePatch(*obj.surface, refs[i].object, refs[i].patch, obj.worldFromObject,
                             camera, dice, &diced[i]);
-        if (kept[i] && dice.keepWorld) PrepareMeshData(diced[i], setup);
       }
     });
   });
@@ -273,6 +281,19 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         image.rgba[p + c] = std::clamp(v, 0.0f, std::max(alpha, 0.0f));
       }
     }
+  }
+
+  // Error: the film filtered angle·coverage; map it to colour over [0, the largest visible
+  // angle] (or the fixed maximum), and draw the colour bar.
+  if (options.mode == RenderMode::Error) {
+    stats.maxErrorDegrees = std::isfinite(maxDepth) ? std::max(0.0f, maxDepth) : 0.0;
+    const ErrorScale scale =
+        MakeErrorScale(stats.maxErrorDegrees, options.maxErrorDegrees, options.errorLogScale);
+    ApplyErrorMap(image, scale);
+    const std::string caption =
+        "normal error: " + std::string(NormalMethodName(options.meshNormals)) + ", level " +
+        std::to_string(options.meshLevel);
+    if (options.errorColorBar && !DrawErrorColorBar(image, scale, caption, error)) return Image{};
   }
 
   stats.samples = int64_t(width) * height * strata * strata;

@@ -41,6 +41,9 @@ struct RenderStats {
   double filterSeconds = 0.0;
   double tilesSeconds = 0.0;  ///< wall time of the parallel tile pass
   double totalSeconds = 0.0;
+  /// Error mode: the largest angle (degrees) between mesh and exact normal over the visible
+  /// samples of the image's pixels; 0 in other modes.
+  double maxErrorDegrees = 0.0;
 };
 
 /// Renders `scene`. See the error contract above.

@@ -3,10 +3,12 @@
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
+#include <glm/trigonometric.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace patchlight {
 namespace {
@@ -46,13 +48,6 @@ glm::vec3 Sanitize(glm::vec3 c) {
   return c;
 }
 
-// Interpolates per-vertex values of micropolygon t at barycentrics (b1, b2) of vertices 1, 2.
-template <typename T>
-T Interpolate(const std::vector<T>& values, const std::array<uint32_t, 3>& t, float b1, float b2) {
-  const T& a = values[t[0]];
-  return a + b1 * (values[t[1]] - a) + b2 * (values[t[2]] - a);
-}
-
 // Wireframe: the fraction of a pixel from the nearest isoline k/kIsolines of a parameter whose
 // screen gradient is `grad`, and whether that isoline is a patch boundary (k = 0 or kIsolines).
 constexpr int kIsolines = 4;
@@ -65,78 +60,181 @@ float IsolineDistance(float t, glm::vec2 grad, bool* boundary) {
   return g > 0.0f ? std::abs(scaled - nearest) / kIsolines / g : 1e30f;
 }
 
-// The mesh modes: the micropolygon, not the surface, decides the shading.
-void ShadeMeshGroup(const TileSamples& samples, const DicedPatch& dp, const SceneObject& obj,
-                    const Material& mat, const ShadingSetup& setup, std::span<const uint32_t> order,
-                    std::vector<glm::vec3>& colour) {
-  const Camera& camera = *setup.camera;
+// Wireframe (hidden-line): bright patch boundaries, grey isolines at k/4 in u and v, a dark
+// fill; line width in pixels from the micropolygon's screen-space (u,v) gradient:
+// distance = |t − k/4| / |∇t|. The diced micropolygon, not the surface, decides it.
+void ShadeWireframeGroup(const TileSamples& samples, const DicedPatch& dp, const Material& mat,
+                         std::span<const uint32_t> order, std::vector<glm::vec3>& colour) {
   for (const uint32_t k : order) {
     const auto& t = dp.triangles[samples.tri[k]];
-    const float b1 = samples.b1[k], b2 = samples.b2[k];
-    switch (setup.mode) {
-      case RenderMode::Gouraud:
-        colour[k] = Interpolate(dp.vertexData, t, b1, b2);
-        break;
-      case RenderMode::Facet:
-      case RenderMode::PhongMesh: {
-        const glm::vec3 P = Interpolate(dp.worldP, t, b1, b2);
-        const glm::vec3 V = glm::vec3(camera.ToEye(glm::dvec3(P)));
-        // Facet: the micropolygon's own normal (its vertices are counter-clockwise in (u,v),
-        // so the cross product has the patch's orientation). Mesh Phong: interpolated vertex
-        // normals, renormalized.
-        glm::vec3 N =
-            setup.mode == RenderMode::Facet
-                ? glm::cross(dp.worldP[t[1]] - dp.worldP[t[0]], dp.worldP[t[2]] - dp.worldP[t[0]])
-                : Interpolate(dp.vertexData, t, b1, b2);
-        const float len = glm::length(N);
-        N = len > 0.0f && std::isfinite(len) ? N / len : V;
-        if (obj.flipNormals) N = -N;
-        if (glm::dot(N, V) < 0.0f) N = -N;
-        colour[k] = Sanitize(Shade(ShadingPoint{P, N, V}, mat, setup.lights, setup.scene->ambient));
-        break;
-      }
-      default: {
-        // Wireframe (hidden-line): bright patch boundaries, grey isolines at k/4 in u and v,
-        // a dark fill; line width in pixels from the micropolygon's screen-space (u,v)
-        // gradient: distance = |t − k/4| / |∇t|.
-        const DicedVertex& A = dp.vertices[t[0]];
-        const DicedVertex& B = dp.vertices[t[1]];
-        const DicedVertex& C = dp.vertices[t[2]];
-        const float bx = B.x - A.x, by = B.y - A.y, cx = C.x - A.x, cy = C.y - A.y;
-        const float area2 = bx * cy - cx * by;
-        glm::vec3 c = 0.1f * mat.color;
-        if (std::abs(area2) > 1e-12f) {
-          const glm::vec2 gB(cy / area2, -cx / area2), gC(-by / area2, bx / area2);
-          const glm::vec2 gu = (B.u - A.u) * gB + (C.u - A.u) * gC;
-          const glm::vec2 gv = (B.v - A.v) * gB + (C.v - A.v) * gC;
-          bool boundU = false, boundV = false;
-          const float du = IsolineDistance(samples.u[k], gu, &boundU);
-          const float dv = IsolineDistance(samples.v[k], gv, &boundV);
-          if ((du < kLineHalfWidth && boundU) || (dv < kLineHalfWidth && boundV)) {
-            c = glm::vec3(1.0f);
-          } else if (du < kLineHalfWidth || dv < kLineHalfWidth) {
-            c = glm::vec3(0.45f);
-          }
-        }
-        colour[k] = c;
-        break;
+    const DicedVertex& A = dp.vertices[t[0]];
+    const DicedVertex& B = dp.vertices[t[1]];
+    const DicedVertex& C = dp.vertices[t[2]];
+    const float bx = B.x - A.x, by = B.y - A.y, cx = C.x - A.x, cy = C.y - A.y;
+    const float area2 = bx * cy - cx * by;
+    glm::vec3 c = 0.1f * mat.color;
+    if (std::abs(area2) > 1e-12f) {
+      const glm::vec2 gB(cy / area2, -cx / area2), gC(-by / area2, bx / area2);
+      const glm::vec2 gu = (B.u - A.u) * gB + (C.u - A.u) * gC;
+      const glm::vec2 gv = (B.v - A.v) * gB + (C.v - A.v) * gC;
+      bool boundU = false, boundV = false;
+      const float du = IsolineDistance(samples.u[k], gu, &boundU);
+      const float dv = IsolineDistance(samples.v[k], gv, &boundV);
+      if ((du < kLineHalfWidth && boundU) || (dv < kLineHalfWidth && boundV)) {
+        c = glm::vec3(1.0f);
+      } else if (du < kLineHalfWidth || dv < kLineHalfWidth) {
+        c = glm::vec3(0.45f);
       }
     }
+    colour[k] = c;
   }
+}
+
+glm::dvec3 NormalizeOr(const glm::dvec3& v, const glm::dvec3& fallback) {
+  const double len = glm::length(v);
+  return len > 0.0 && std::isfinite(len) ? v / len : fallback;
+}
+
+// The mesh-derived normal at a looked-up point, object space: the face normal for `face`,
+// else the barycentric blend of the vertex normals, renormalized (phong-mesh); the face normal
+// where that blend vanishes, (0,0,0) if both do.
+glm::dvec3 MeshNormalAt(const ShadingMesh& sm, const MeshPoint& mp) {
+  const NormalMesh& m = sm.mesh;
+  if (m.method == NormalMethod::Face || m.vertexNormals.empty()) return mp.faceNormal;
+  const glm::dvec3 n = mp.barycentric[0] * m.vertexNormals[mp.vertex[0]] +
+                       mp.barycentric[1] * m.vertexNormals[mp.vertex[1]] +
+                       mp.barycentric[2] * m.vertexNormals[mp.vertex[2]];
+  return NormalizeOr(n, mp.faceNormal);
+}
+
+// Angle between two directions, degrees: atan2(|a×b|, a·b) resolves small angles (acos does
+// not). 0 if either is zero.
+double AngleDegrees(const glm::dvec3& a, const glm::dvec3& b) {
+  if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0)) return 0.0;
+  return glm::degrees(std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)));
+}
+
+// Each mesh vertex of object `o` lit for Gouraud: world position, the method's vertex normal
+// to world by the inverse transpose (the exact normal where the method gives none, V where
+// the surface has none either), flipped for flipNormals, turned toward the eye.
+std::vector<glm::vec3> LightMeshVertices(const ShadingSetup& s, const NormalMesh& m, int o) {
+  const SceneObject& obj = s.scene->objects[o];
+  const Material& mat = s.scene->materials[obj.material];
+  const glm::dmat3& nm = s.normalFromObject[o];
+  std::vector<glm::vec3> out(m.positions.size());
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::dvec3 P = glm::dvec3(obj.worldFromObject * glm::dvec4(m.positions[v], 1.0));
+    const glm::dvec3 V = s.camera->ToEye(P);
+    glm::dvec3 N = NormalizeOr(nm * m.vertexNormals[v], NormalizeOr(nm * m.exactNormals[v], V));
+    if (obj.flipNormals) N = -N;
+    if (glm::dot(N, V) < 0.0) N = -N;
+    out[v] = Sanitize(Shade(ShadingPoint{glm::vec3(P), glm::vec3(N), glm::vec3(V)}, mat, s.lights,
+                            s.scene->ambient));
+  }
+  return out;
+}
+
+// gridVertex (see ShadingMesh): every kept triangle's corners at their grid points (the render
+// mesh has no jitter, so corner (u,v) are exactly (j/N, i/N) up to rounding).
+std::vector<std::int32_t> GridVertices(const NormalMesh& m) {
+  const int n1 = m.level + 1;
+  std::vector<std::int32_t> grid(size_t(m.numPatches) * n1 * n1, -1);
+  for (size_t t = 0; t < m.triangles.size(); ++t) {
+    const int p = m.trianglePatch[t];
+    if (m.patchDomains[p] != PatchDomain::Quad) continue;
+    for (int c = 0; c < 3; ++c) {
+      const int j = int(std::lround(m.triangleUV[t][c].x * m.level));
+      const int i = int(std::lround(m.triangleUV[t][c].y * m.level));
+      if (i < 0 || j < 0 || i >= n1 || j >= n1) continue;
+      grid[(size_t(p) * n1 + i) * n1 + j] = std::int32_t(m.triangles[t][c]);
+    }
+  }
+  return grid;
 }
 
 }  // namespace
 
-ShadingSetup MakeShadingSetup(const Scene& scene, const Camera& camera, RenderMode mode,
-                              std::span<const Light> lights) {
-  ShadingSetup s;
-  s.mode = mode;
+bool LookupMesh(const ShadingMesh& sm, int patch, glm::dvec2 uv, MeshPoint* out) {
+  const NormalMesh& m = sm.mesh;
+  if (patch < 0 || patch >= m.numPatches) return false;
+  if (m.patchDomains[patch] == PatchDomain::Quad && !sm.gridVertex.empty()) {
+    const int n = m.level, n1 = n + 1;
+    uv = glm::clamp(uv, glm::dvec2(0.0), glm::dvec2(1.0));
+    const double su = uv.x * n, sv = uv.y * n;
+    const int j = std::min(int(su), n - 1), i = std::min(int(sv), n - 1);
+    const double x = su - j, y = sv - i;
+    auto at = [&](int jj, int ii) { return sm.gridVertex[(size_t(patch) * n1 + ii) * n1 + jj]; };
+    const std::int32_t a = at(j, i), c = at(j + 1, i + 1), below = at(j + 1, i),
+                       above = at(j, i + 1);
+    // The cell's two triangles, counter-clockwise in (u,v): (j,i),(j+1,i),(j+1,i+1) below the
+    // diagonal, (j,i),(j+1,i+1),(j,i+1) above; weights are the cell-local barycentrics.
+    const bool lower = x >= y;
+    const std::int32_t b = lower ? below : above;
+    if (a >= 0 && b >= 0 && c >= 0) {
+      const auto& P = m.positions;
+      if (lower) {
+        out->vertex = {uint32_t(a), uint32_t(b), uint32_t(c)};
+        out->barycentric = {1.0 - x, x - y, y};
+        out->faceNormal = TriangleNormal(P[a], P[b], P[c]);
+        if (out->faceNormal == glm::dvec3(0.0) && above >= 0)
+          out->faceNormal = TriangleNormal(P[a], P[c], P[above]);
+      } else {
+        out->vertex = {uint32_t(a), uint32_t(c), uint32_t(b)};
+        out->barycentric = {1.0 - y, x, y - x};
+        out->faceNormal = TriangleNormal(P[a], P[c], P[b]);
+        if (out->faceNormal == glm::dvec3(0.0) && below >= 0)
+          out->faceNormal = TriangleNormal(P[a], P[below], P[c]);
+      }
+      return true;
+    }
+  }
+  const std::optional<MeshHit> hit = m.Locate(patch, uv);
+  if (!hit) return false;
+  out->vertex = m.triangles[hit->triangle];
+  out->barycentric = hit->barycentric;
+  out->faceNormal = m.triangleNormals[hit->triangle];
+  return true;
+}
+
+bool MakeShadingSetup(const Scene& scene, const Camera& camera, const RenderOptions& options,
+                      std::span<const Light> lights, ShadingSetup* out, std::string* error) {
+  ShadingSetup& s = *out;
+  s = ShadingSetup{};
+  s.mode = options.mode;
   s.scene = &scene;
   s.camera = &camera;
   for (const Light& l : lights) s.lights.push_back(PrepareLight(l));
   for (const SceneObject& o : scene.objects)
     s.normalFromObject.push_back(glm::transpose(glm::inverse(glm::dmat3(o.worldFromObject))));
-  return s;
+  if (!ModeShadesMesh(options.mode)) return true;
+
+  if (options.meshLevel < 1 || options.meshLevel > kMaxRenderMeshLevel) {
+    if (error)
+      *error = "mesh level " + std::to_string(options.meshLevel) + ": expected 1.." +
+               std::to_string(kMaxRenderMeshLevel) + " cells per patch edge";
+    return false;
+  }
+  if (options.mode == RenderMode::Gouraud && options.meshNormals == NormalMethod::Face) {
+    if (error)
+      *error =
+          "gouraud lights the mesh vertices, so it needs vertex normals: choose a --normals "
+          "method other than face (facet shows the face normals)";
+    return false;
+  }
+  MeshOptions meshOptions;
+  meshOptions.level = options.meshLevel;
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    std::optional<NormalMesh> mesh =
+        MakeNormalMesh(*scene.objects[o].surface, meshOptions, options.meshNormals, error);
+    if (!mesh) return false;
+    ShadingMesh sm;
+    sm.mesh = std::move(*mesh);
+    sm.gridVertex = GridVertices(sm.mesh);
+    if (options.mode == RenderMode::Gouraud)
+      sm.vertexColour = LightMeshVertices(s, sm.mesh, int(o));
+    s.meshes.push_back(std::move(sm));
+  }
+  return true;
 }
 
 bool ShadingModeSupported(RenderMode mode, std::string* error) {
@@ -151,6 +249,7 @@ bool ShadingModeSupported(RenderMode mode, std::string* error) {
     case RenderMode::Gouraud:
     case RenderMode::Facet:
     case RenderMode::Wireframe:
+    case RenderMode::Error:
       return true;
   }
   if (error) *error = "unknown render mode " + std::to_string(int(mode));
@@ -158,41 +257,8 @@ bool ShadingModeSupported(RenderMode mode, std::string* error) {
 }
 
 bool ModeShadesMesh(RenderMode mode) {
-  return mode == RenderMode::PhongMesh || mode == RenderMode::Gouraud || mode == RenderMode::Facet;
-}
-
-void PrepareMeshData(DicedPatch& dp, const ShadingSetup& setup) {
-  const RenderMode mode = setup.mode;
-  if (mode != RenderMode::PhongMesh && mode != RenderMode::Gouraud) return;
-  const SceneObject& obj = setup.scene->objects[dp.object];
-  const size_t n = dp.worldP.size();
-  dp.vertexData.assign(n, glm::vec3(0.0f));
-  if (mode == RenderMode::PhongMesh) {
-    // Mesh-derived vertex normals: the area-weighted mean of the incident micropolygons'
-    // face normals, Σ (P1 − P0) × (P2 − P0), within this patch's grid.
-    for (const auto& t : dp.triangles) {
-      const glm::vec3 fn =
-          glm::cross(dp.worldP[t[1]] - dp.worldP[t[0]], dp.worldP[t[2]] - dp.worldP[t[0]]);
-      for (uint32_t i : t) dp.vertexData[i] += fn;
-    }
-    for (size_t k = 0; k < n; ++k) {
-      const float len = glm::length(dp.vertexData[k]);
-      dp.vertexData[k] = len > 0.0f && std::isfinite(len) ? dp.vertexData[k] / len : dp.worldN[k];
-    }
-    return;
-  }
-  // Gouraud: light each grid vertex with its exact normal, two-sided toward the eye.
-  const Material& mat = setup.scene->materials[obj.material];
-  for (size_t k = 0; k < n; ++k) {
-    const glm::vec3 P = dp.worldP[k];
-    const glm::vec3 V = glm::vec3(setup.camera->ToEye(glm::dvec3(P)));
-    glm::vec3 N = dp.worldN[k];
-    if (N == glm::vec3(0.0f)) N = V;
-    if (obj.flipNormals) N = -N;
-    if (glm::dot(N, V) < 0.0f) N = -N;
-    dp.vertexData[k] =
-        Sanitize(Shade(ShadingPoint{P, N, V}, mat, setup.lights, setup.scene->ambient));
-  }
+  return mode == RenderMode::PhongMesh || mode == RenderMode::Gouraud ||
+         mode == RenderMode::Facet || mode == RenderMode::Error;
 }
 
 int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* const> patches,
@@ -216,8 +282,10 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
 
   const Scene& scene = *setup.scene;
   const Camera& camera = *setup.camera;
-  const bool needsGeometry = setup.mode == RenderMode::Phong || setup.mode == RenderMode::Normals;
-  const bool meshMode = ModeShadesMesh(setup.mode) || setup.mode == RenderMode::Wireframe;
+  const RenderMode mode = setup.mode;
+  const bool needsGeometry = mode == RenderMode::Phong || mode == RenderMode::Normals ||
+                             mode == RenderMode::PhongMesh || mode == RenderMode::Facet ||
+                             mode == RenderMode::Error;
 
   for (size_t p = 0; p < numPatches; ++p) {
     const uint32_t b = sc.start[p], e = sc.start[p + 1];
@@ -226,16 +294,30 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
     const SceneObject& obj = scene.objects[dp.object];
     const Material& mat = scene.materials[obj.material];
     const uint32_t count = e - b;
+    const ShadingMesh* mesh = ModeShadesMesh(mode) ? &setup.meshes[dp.object] : nullptr;
 
-    if (meshMode) {
-      ShadeMeshGroup(samples, dp, obj, mat, setup, std::span(sc.order).subspan(b, count), colour);
+    if (mode == RenderMode::Wireframe) {
+      ShadeWireframeGroup(samples, dp, mat, std::span(sc.order).subspan(b, count), colour);
+      continue;
+    }
+    if (mode == RenderMode::Gouraud) {
+      // Gouraud: the colours lit at the mesh vertices, blended barycentrically.
+      for (uint32_t i = b; i < e; ++i) {
+        const uint32_t k = sc.order[i];
+        MeshPoint mp;
+        if (!LookupMesh(*mesh, dp.patch, glm::dvec2(samples.u[k], samples.v[k]), &mp)) continue;
+        glm::vec3 c(0.0f);
+        for (int v = 0; v < 3; ++v)
+          c += float(mp.barycentric[v]) * mesh->vertexColour[mp.vertex[v]];
+        colour[k] = Sanitize(c);
+      }
       continue;
     }
     if (!needsGeometry) {
       const glm::vec3 patchColour = PatchColour(dp.object, dp.patch);
       for (uint32_t i = b; i < e; ++i) {
         const uint32_t k = sc.order[i];
-        switch (setup.mode) {
+        switch (mode) {
           case RenderMode::Flat:
             colour[k] = mat.color;
             break;
@@ -269,12 +351,27 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
       const glm::dvec3 P = glm::dvec3(obj.worldFromObject * glm::dvec4(s.P, 1.0));
       const glm::dvec3 V = camera.ToEye(P);
       // Exact normal to world: N_world ∝ (M⁻¹)ᵀ·N.
-      glm::dvec3 N = nm * s.N;
-      const double len = glm::length(N);
-      const bool defined = s.normalDefined && Finite(N) && len > 0.0;
-      N = defined ? N / len : V;  // no normal (cone apex): face the viewer
+      const glm::dvec3 exact = nm * s.N;
+      const bool defined = s.normalDefined && Finite(exact) && glm::length(exact) > 0.0;
+      glm::dvec3 N = defined ? glm::normalize(exact) : V;  // no normal (cone apex): face the viewer
+      if (mesh) {
+        // The mesh modes replace the exact normal by the mesh's at the same (patch, u, v);
+        // where the lookup fails (no triangle near) the exact one stays.
+        MeshPoint mp;
+        glm::dvec3 meshN(0.0);
+        if (LookupMesh(*mesh, dp.patch, sc.uv[i], &mp))
+          meshN = nm * (mode == RenderMode::Facet ? mp.faceNormal : MeshNormalAt(*mesh, mp));
+        if (mode == RenderMode::Error) {
+          // The error needs both normals; where either is missing the error is not defined
+          // (measure zero) and reported as 0.
+          const float angle = defined ? float(AngleDegrees(meshN, exact)) : 0.0f;
+          colour[k] = glm::vec3(std::isfinite(angle) ? angle : 0.0f);
+          continue;
+        }
+        N = NormalizeOr(meshN, N);
+      }
       if (defined && obj.flipNormals) N = -N;
-      if (setup.mode == RenderMode::Normals) {
+      if (mode == RenderMode::Normals) {
         colour[k] = Sanitize(glm::vec3(0.5 + 0.5 * N));
         continue;
       }
@@ -285,7 +382,7 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
     }
   }
 
-  if (setup.mode == RenderMode::Depth) {
+  if (mode == RenderMode::Depth || mode == RenderMode::Error) {
     const SampleRegion& r = samples.region;
     const int spp = r.SamplesPerPixel();
     for (int py = y0; py < y1; ++py) {
@@ -293,8 +390,9 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
       for (int px = x0; px < x1; ++px) {
         for (int s = 0; s < spp; ++s, ++k) {
           if (samples.id[k] == kNoHit) continue;
-          *minDepth = std::min(*minDepth, samples.depth[k]);
-          *maxDepth = std::max(*maxDepth, samples.depth[k]);
+          const float value = mode == RenderMode::Depth ? samples.depth[k] : colour[k].r;
+          *minDepth = std::min(*minDepth, value);
+          *maxDepth = std::max(*maxDepth, value);
         }
       }
     }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "shading/phong.h"
+#include "surfaces/mesh_normals.h"
 #include "surfaces/surface.h"
 
 #include <glm/mat4x4.hpp>
@@ -64,6 +65,9 @@ enum class RenderMode {
   UV,         ///< (u, v, 0)
   Depth,      ///< camera-space depth, normalized to the visible range
   Patch,      ///< a distinct colour per patch
+  /// The angle between the mesh-derived normal (RenderOptions::meshNormals at meshLevel) and
+  /// the exact normal, degrees, through a perceptual colour map, with a colour bar.
+  Error,
 };
 
 struct RenderOptions {
@@ -77,7 +81,20 @@ struct RenderOptions {
   double shadingRate = 1.0;         ///< target micropolygon edge length, pixels
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
   int threads = 0;    ///< 0: all cores
+  /// The mesh modes (facet, gouraud, phong-mesh, error) shade from a NormalMesh of each object:
+  /// meshLevel × meshLevel cells per patch, vertex normals by meshNormals. Visibility still
+  /// comes from the fine dicing; only the normal (or Gouraud's colour) comes from the mesh.
+  NormalMethod meshNormals = NormalMethod::Area;
+  int meshLevel = 8;  ///< 1..kMaxRenderMeshLevel
+  /// Error mode: the colour map spans [0, maxErrorDegrees]; 0 means the largest visible error.
+  double maxErrorDegrees = 0.0;
+  bool errorLogScale = false;  ///< Error mode: a logarithmic colour scale (3 decades)
+  bool errorColorBar = true;   ///< Error mode: draw the labelled colour bar into the image
 };
+
+/// Largest RenderOptions::meshLevel a render accepts: 256² cells per patch is finer than any
+/// pixel grid already, and keeps the mesh of a few hundred patches in tens of megabytes.
+inline constexpr int kMaxRenderMeshLevel = 256;
 
 /// A linear float RGBA image, premultiplied by alpha (alpha = coverage), rows top to bottom.
 struct Image {

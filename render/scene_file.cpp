@@ -28,13 +28,13 @@ namespace {
 // Keys keep their file order, so materials are numbered as written.
 using Json = nlohmann::ordered_json;
 
-constexpr std::array<std::string_view, 10> kModeNames = {"phong", "phong-mesh", "gouraud", "facet",
+constexpr std::array<std::string_view, 11> kModeNames = {"phong", "phong-mesh", "gouraud", "facet",
                                                          "flat",  "wireframe",  "normals", "uv",
-                                                         "depth", "patch"};
-constexpr std::array<RenderMode, 10> kModes = {
+                                                         "depth", "patch",      "error"};
+constexpr std::array<RenderMode, 11> kModes = {
     RenderMode::Phong, RenderMode::PhongMesh, RenderMode::Gouraud, RenderMode::Facet,
     RenderMode::Flat,  RenderMode::Wireframe, RenderMode::Normals, RenderMode::UV,
-    RenderMode::Depth, RenderMode::Patch};
+    RenderMode::Depth, RenderMode::Patch,     RenderMode::Error};
 
 // OpenImageIO 2.4 Filter2D names, aliases included (src/libutil/filter.cpp). Kept as a list so
 // this file need not include OpenImageIO (only image and film code talk to it).
@@ -315,7 +315,10 @@ bool Reader::ReadImage(const Json& j, SceneFile* s) {
 }
 
 bool Reader::ReadRender(const Json& j, SceneFile* s) {
-  if (!Keys(j, "/render", {"shading_rate", "tile_size", "threads"})) return false;
+  if (!Keys(j, "/render",
+            {"shading_rate", "tile_size", "threads", "normals", "mesh_level", "max_error",
+             "log_scale"}))
+    return false;
   RenderOptions& o = s->options;
   SceneFileGiven& g = s->given;
   if (j.contains("shading_rate") &&
@@ -327,6 +330,25 @@ bool Reader::ReadRender(const Json& j, SceneFile* s) {
     return false;
   if (j.contains("threads") &&
       !(g.threads = Integer(j["threads"], "/render/threads", &o.threads, 0, 4096)))
+    return false;
+  // The mesh modes' normal mesh and the error heat map's scale.
+  if (j.contains("normals")) {
+    std::string name;
+    if (!String(j["normals"], "/render/normals", &name)) return false;
+    const std::optional<NormalMethod> m = ParseNormalMethod(name);
+    if (!m)
+      return Fail("/render/normals",
+                  "unknown method \"" + name +
+                      "\" (expected face, uniform, area, angle, max, inv-edge or sqrt-inv-edge)");
+    o.meshNormals = *m;
+  }
+  if (j.contains("mesh_level") &&
+      !Integer(j["mesh_level"], "/render/mesh_level", &o.meshLevel, 1, kMaxRenderMeshLevel))
+    return false;
+  if (j.contains("max_error") &&
+      !Number(j["max_error"], "/render/max_error", &o.maxErrorDegrees, 0.0, true, 180.0))
+    return false;
+  if (j.contains("log_scale") && !Bool(j["log_scale"], "/render/log_scale", &o.errorLogScale))
     return false;
   return true;
 }

@@ -14,7 +14,10 @@
 //   image:     width, height (≥ 1), spp (≥ 1), filter (an OpenImageIO Filter2D name),
 //              filter_width (≥ 0 pixels, 0 = the filter's own), seed (≥ 0), output (a path,
 //              kept as written: relative to the working directory, like -o)
-//   render:    shading_rate (> 0 pixels), tile_size (≥ 1), threads (≥ 0, 0 = all cores)
+//   render:    shading_rate (> 0 pixels), tile_size (≥ 1), threads (≥ 0, 0 = all cores),
+//              normals (a NormalMethodName, the mesh modes' method), mesh_level (1..256 cells
+//              per patch edge), max_error (degrees ≥ 0, 0 = the largest visible; error mode),
+//              log_scale (bool; error mode)
 //   camera:    eye, target, up ([x,y,z]), fov (0 < fov < 180), projection
 //              ("perspective" | "orthographic"), ortho_height (> 0); eye ≠ target and up not
 //              along the view are checked when both eye and target are given (otherwise the

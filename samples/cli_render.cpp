@@ -43,6 +43,10 @@ struct RenderArgs {
   std::optional<double> shadingRate;
   std::optional<uint32_t> seed;
   std::optional<int> threads;
+  std::string normals;
+  std::optional<int> level;
+  std::optional<double> maxError;
+  bool logScale = false;
   bool quiet = false;
 };
 
@@ -130,6 +134,10 @@ int RunRender(const RenderArgs& args) {
   if (args.shadingRate) options.shadingRate = *args.shadingRate;
   if (args.seed) options.seed = *args.seed;
   if (args.threads) options.threads = *args.threads;
+  if (!args.normals.empty()) options.meshNormals = *ParseNormalMethod(args.normals);  // CLI11
+  if (args.level) options.meshLevel = *args.level;
+  if (args.maxError) options.maxErrorDegrees = *args.maxError;
+  if (args.logScale) options.errorLogScale = true;
   if (!args.mode.empty()) options.mode = *ParseRenderMode(args.mode);  // checked by CLI11
   if (!args.ambient.empty()) {
     if (!ParseVec3(args.ambient, &scene.ambient, &error)) return Fail("--ambient: " + error);
@@ -204,6 +212,10 @@ int RunRender(const RenderArgs& args) {
                  "%.2f s\n",
                  output.c_str(), options.width, options.height, stats.samplesPerPixel,
                  stats.patches, static_cast<long long>(stats.micropolygons), stats.totalSeconds);
+  if (!args.quiet && options.mode == RenderMode::Error)
+    std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s, level %d)\n",
+                 stats.maxErrorDegrees, std::string(NormalMethodName(options.meshNormals)).c_str(),
+                 options.meshLevel);
   return 0;
 }
 
@@ -264,6 +276,22 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Seed of the sample jitter (default 0)");
   cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
+  // The mesh modes (facet, gouraud, phong-mesh, error) and the error heat map.
+  std::vector<std::string> methods;
+  for (NormalMethod m : AllNormalMethods()) methods.emplace_back(NormalMethodName(m));
+  cmd->add_option("--normals", args->normals,
+                  "Mesh-derived normals of the mesh modes (facet, gouraud, phong-mesh, error): " +
+                      JoinNames(std::vector<std::string_view>(methods.begin(), methods.end())) +
+                      " (default area)")
+      ->check(CLI::IsMember(methods));
+  cmd->add_option("--level", args->level,
+                  "Cells per patch edge of the mesh modes' normal mesh (default 8)")
+      ->check(CLI::Range(1, kMaxRenderMeshLevel));
+  cmd->add_option("--max-error", args->maxError,
+                  "Error mode: top of the colour scale in degrees (default: the largest visible)")
+      ->check(CLI::Range(0.0, 180.0));
+  cmd->add_flag("--log-scale", args->logScale,
+                "Error mode: logarithmic colour scale over 3 decades below the maximum");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   return [args] { return RunRender(*args); };
 }

@@ -290,6 +290,7 @@ TEST(RenderTest, FacetDiffersFromExactNormalsOnACoarseSphere) {
   const Image phongCoarse = Render(scene, coarse, &error);
   const Image phongFine = Render(scene, fine, &error);
   coarse.mode = RenderMode::Facet;
+  coarse.meshLevel = 2;  // facet shades from the NormalMesh (2×2 cells a patch), not the dicing
   const Image facet = Render(scene, coarse, &error);
   ASSERT_EQ(facet.width, 64) << error;
   double diffFacet = 0.0, diffPhong = 0.0;
@@ -512,6 +513,54 @@ TEST(DicerTest, NeighboursAgreeOnSharedEdgeRates) {
       }
     }
   }
+}
+
+TEST(DicerTest, FrustumCullingIsExact) {
+  // A culled patch, diced anyway, has no micropolygon vertex in front of the eye whose raster
+  // position reaches the image widened by the margin: the rasterizer only covers samples inside
+  // the in-front vertices' bounds, so culling it changes no sample. Cameras look at random
+  // points near the teapot from random directions, so patches fall on both sides of every edge
+  // of the view and behind the eye.
+  std::string error;
+  auto teapot = BuiltinModel("builtin:teapot", &error);
+  ASSERT_TRUE(teapot) << error;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  DiceOptions cull;
+  cull.margin = 2.0;
+  cull.maxRate = 64;  // coarse grids keep the test fast; bounds are what is tested
+  DiceOptions keep = cull;
+  keep.cull = false;
+  int culled = 0, kept = 0;
+  for (int view = 0; view < 40; ++view) {
+    CameraDesc desc;
+    desc.target = {1.5 * unit(rng), 1.5 * unit(rng), 1.5 + 1.5 * unit(rng)};
+    glm::dvec3 dir(unit(rng), unit(rng), unit(rng));
+    if (glm::length(dir) < 0.1) dir = {1, 0, 0};
+    desc.eye = desc.target + (1.0 + 3.0 * (unit(rng) + 1.0)) * glm::normalize(dir);
+    desc.up = std::abs(glm::normalize(dir).z) > 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    desc.fovDegrees = 20.0 + 30.0 * (unit(rng) + 1.0);
+    const Camera cam(desc, 320, 240);
+    for (int p = 0; p < teapot->NumPatches(); ++p) {
+      DicedPatch d;
+      if (DicePatch(*teapot, 0, p, glm::dmat4(1.0), cam, cull, &d)) {
+        ++kept;
+        continue;
+      }
+      ++culled;
+      ASSERT_TRUE(DicePatch(*teapot, 0, p, glm::dmat4(1.0), cam, keep, &d));
+      for (const DicedVertex& v : d.vertices) {
+        if (!(v.z > keep.nearDepth)) continue;
+        const bool reaches = v.x >= -keep.margin && v.y >= -keep.margin &&
+                             v.x <= 320 + keep.margin && v.y <= 240 + keep.margin;
+        ASSERT_FALSE(reaches) << "view " << view << " patch " << p << " vertex " << v.x << ","
+                              << v.y;
+      }
+    }
+  }
+  // Both outcomes occur, so the loop tests something.
+  EXPECT_GT(culled, 100);
+  EXPECT_GT(kept, 100);
 }
 
 TEST(RenderTest, ClearErrors) {

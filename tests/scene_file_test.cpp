@@ -341,7 +341,7 @@ TEST(SceneFile, ErrorsNameTheJsonPath) {
        "scene.json: /objects/0/scheme: expected one of catmark, loop, bilinear, got \"doo-sabin\""},
       {R"({"mode": "raytrace"})",
        "scene.json: /mode: unknown mode \"raytrace\" (expected one of phong, phong-mesh, gouraud, "
-       "facet, flat, wireframe, normals, uv, depth, patch)"},
+       "facet, flat, wireframe, normals, uv, depth, patch, error)"},
       // unknown keys, including a key that exists but does nothing for this light type
       {R"({"imagee": {}})",
        "scene.json: /imagee: unknown key (expected one of image, render, camera, ambient, lights, "
@@ -496,7 +496,7 @@ TEST(SceneShorthands, ParseMaterial) {
 }
 
 TEST(SceneShorthands, RenderModes) {
-  ASSERT_EQ(RenderModeNames().size(), 10u);
+  ASSERT_EQ(RenderModeNames().size(), 11u);
   for (std::string_view name : RenderModeNames()) {
     const std::optional<RenderMode> mode = ParseRenderMode(name);
     ASSERT_TRUE(mode.has_value()) << name;
