@@ -138,7 +138,7 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
   *out = DicedPatch{};
   out->object = object;
   out->patch = patch;
-  if (CullPatch(surface, patch, worldFromObject, camera, options)) return false;
+  if (options.cull && CullPatch(surface, patch, worldFromObject, camera, options)) return false;
   ChooseRates(surface, patch, worldFromObject, camera, options, &out->edgeRates, &out->innerRates);
   const PatchDomain domain = surface.Domain(patch);
   Tessellation tess = TessellateDomain(domain, out->edgeRates, out->innerRates);

@@ -29,6 +29,8 @@ struct DiceOptions {
   /// Also keep each vertex's world position and exact world normal (DicedPatch::worldP,
   /// worldN), for the modes that shade the mesh rather than the surface.
   bool keepWorld = false;
+  /// Cull patches outside the view (CullPatch). Off only to check that culling is exact.
+  bool cull = true;
 };
 
 /// One diced grid vertex: raster position, camera depth, patch parameters.
