@@ -91,6 +91,7 @@ class BezierPatch {
   void Init();
   std::vector<glm::dvec4> Homogeneous() const;
   SurfaceSample EvaluateAt(glm::dvec2 uv, bool wantSecond, SecondDerivatives* second) const;
+  void EvaluateBicubic(std::span<const glm::dvec2> uv, std::span<SurfaceSample> out) const;
 
   int degreeU_ = 1;
   int degreeV_ = 1;

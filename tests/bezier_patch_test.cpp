@@ -245,6 +245,38 @@ TEST(BezierPatchTest, BatchEvaluationMatchesSingleAndClamps) {
   EXPECT_EQ(d2[0].d2Pduv, one.d2Pduv);
 }
 
+TEST(BezierPatchTest, BicubicFastPathMatchesGeneralPath) {
+  // Evaluate without second derivatives takes the bicubic fast path; with them, the general
+  // one. Same operations in the same order: the results must agree bit for bit, on random
+  // nets (polynomial and rational), on the teapot (whose knob and bottom patches have poles,
+  // where the fast path hands over to the general one) and at the domain's edges.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::string error;
+  auto teapot = BuiltinModel("builtin:teapot", &error);
+  ASSERT_TRUE(teapot) << error;
+  std::vector<BezierPatch> patches = teapot->Patches();
+  for (int trial = 0; trial < 40; ++trial) patches.push_back(RandomPatch(rng, 3, 3, trial % 2));
+  std::vector<glm::dvec2> uv;
+  for (int k = 0; k < 200; ++k) uv.push_back({unit(rng), unit(rng)});
+  for (double t : {0.0, 0.25, 1.0}) {
+    uv.push_back({t, 0.0}), uv.push_back({t, 1.0}), uv.push_back({0.0, t}), uv.push_back({1.0, t});
+  }
+  std::vector<SurfaceSample> fast(uv.size()), general(uv.size());
+  std::vector<SecondDerivatives> second(uv.size());
+  for (size_t p = 0; p < patches.size(); ++p) {
+    patches[p].Evaluate(uv, fast);
+    patches[p].Evaluate(uv, general, second);
+    for (size_t k = 0; k < uv.size(); ++k) {
+      ASSERT_EQ(fast[k].P, general[k].P) << "patch " << p << " point " << k;
+      ASSERT_EQ(fast[k].dPdu, general[k].dPdu) << "patch " << p << " point " << k;
+      ASSERT_EQ(fast[k].dPdv, general[k].dPdv) << "patch " << p << " point " << k;
+      ASSERT_EQ(fast[k].N, general[k].N) << "patch " << p << " point " << k;
+      ASSERT_EQ(fast[k].normalDefined, general[k].normalDefined) << "patch " << p;
+    }
+  }
+}
+
 TEST(BezierPatchTest, PatchSetDescribesDegrees) {
   std::mt19937 rng(18);
   BezierPatchSet set;
