@@ -1,0 +1,66 @@
+// Dicing and rasterization kernels: the teapot's 32 bicubic patches diced for a 1920x1080
+// view (micropolygons per second), and one 32×32-pixel, 16-spp tile rasterized from them
+// (samples per second). Timing lives here, never in ctest. Run: build/release/patchlight_bench
+#include "render/camera.h"
+#include "render/dicer.h"
+#include "render/rasterizer.h"
+#include "surfaces/builtin_models.h"
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+namespace patchlight {
+namespace {
+
+// The teapot seen from a diagonal above, filling most of a 1920x1080 frame.
+Camera TeapotCamera() {
+  CameraDesc desc;
+  desc.eye = {6.0, -8.0, 6.0};
+  desc.target = {0.25, 0.0, 1.3};
+  desc.up = {0.0, 0.0, 1.0};
+  desc.fovDegrees = 30.0;
+  return Camera(desc, 1920, 1080);
+}
+
+void BM_DiceTeapot(benchmark::State& state) {
+  std::string error;
+  auto teapot = BuiltinModel("builtin:teapot", &error);
+  const Camera camera = TeapotCamera();
+  DiceOptions options;
+  int64_t micropolygons = 0;
+  DicedPatch diced;
+  for (auto _ : state) {
+    for (int p = 0; p < teapot->NumPatches(); ++p) {
+      DicePatch(*teapot, 0, p, glm::dmat4(1.0), camera, options, &diced);
+      micropolygons += int64_t(diced.triangles.size());
+      benchmark::DoNotOptimize(diced.vertices.data());
+    }
+  }
+  state.SetItemsProcessed(micropolygons);
+  state.counters["micropolygons"] = double(micropolygons) / double(state.iterations());
+}
+BENCHMARK(BM_DiceTeapot)->Unit(benchmark::kMillisecond);
+
+void BM_RasterizeTile(benchmark::State& state) {
+  std::string error;
+  auto teapot = BuiltinModel("builtin:teapot", &error);
+  const Camera camera = TeapotCamera();
+  std::vector<DicedPatch> diced(teapot->NumPatches());
+  for (int p = 0; p < teapot->NumPatches(); ++p)
+    DicePatch(*teapot, 0, p, glm::dmat4(1.0), camera, DiceOptions{}, &diced[p]);
+  // A tile at the image centre (on the body), 32 px plus a 1 px filter margin, 4×4 strata.
+  SampleRegion region{.x0 = 943, .y0 = 523, .width = 34, .height = 34, .strata = 4};
+  TileSamples samples;
+  for (auto _ : state) {
+    samples.Reset(region, 0);
+    for (uint32_t p = 0; p < diced.size(); ++p) RasterizePatch(diced[p], p, 1e-6f, samples);
+    benchmark::DoNotOptimize(samples.depth.data());
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(region.NumSamples()));
+}
+BENCHMARK(BM_RasterizeTile);
+
+}  // namespace
+}  // namespace patchlight
