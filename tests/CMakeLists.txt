@@ -71,3 +71,7 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
                    $<TARGET_FILE:patchlight>)
 endif()
+# Render modes, the illumination model through the renderer, and the error heat map.
+target_sources(unit_tests PRIVATE
+  modes_test.cpp
+)
