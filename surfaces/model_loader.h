@@ -26,8 +26,7 @@ struct LoadedModel {
 /// Loads `spec`: "builtin:NAME", or a path whose extension picks the reader (.bpt, .obj).
 /// On failure returns a LoadedModel with a null surface and sets *error to one line naming the
 /// file, the line and what was expected.
-LoadedModel LoadModel(const std::string& spec, const ModelLoadOptions& options,
-                      std::string* error);
+LoadedModel LoadModel(const std::string& spec, const ModelLoadOptions& options, std::string* error);
 
 /// The subdivision schemes LoadModel accepts, for --help and validation.
 std::vector<std::string> SubdivisionSchemeNames();

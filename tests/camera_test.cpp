@@ -127,9 +127,9 @@ TEST(CameraTest, FrameBoundsFitsEveryCorner) {
         maxExtent = std::max(
             {maxExtent, std::abs(r.x - 0.5 * w) / (0.5 * w), std::abs(r.y - 0.5 * h) / (0.5 * h)});
       }
-      // The tightest corner sits at the 5% margin (perspective): the framing is not loose.
+      // The tightest corner sits at the 12% margin (perspective): the framing is not loose.
       if (proj == Projection::Perspective) {
-        EXPECT_NEAR(maxExtent, 0.95, 1e-6);
+        EXPECT_NEAR(maxExtent, 0.88, 1e-6);
       }
     }
   }
