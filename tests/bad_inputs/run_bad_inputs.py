@@ -7,9 +7,10 @@ stdout is empty; no output file appears; a file already at the output path keeps
 the scratch folder holds nothing new afterwards (no temporary file left behind).
 
 Cases whose arguments name {out} run twice: once with nothing at {out}, once with a sentinel
-file there. Usage: run_bad_inputs.py PATCHLIGHT [CASES] [--filter SUBSTRING]
+file there. Usage: run_bad_inputs.py PATCHLIGHT [CASES] [--filter SUBSTRING] [--jobs N]
 """
 import argparse
+import concurrent.futures
 import os
 import shlex
 import shutil
@@ -101,23 +102,26 @@ def main():
     parser.add_argument("program")
     parser.add_argument("cases", nargs="?", default=os.path.join(HERE, "cases.txt"))
     parser.add_argument("--filter", default="")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     options = parser.parse_args()
     program = os.path.abspath(options.program)
     cases = [c for c in parse_cases(options.cases)
              if options.filter in c["args"] or options.filter in " ".join(c["files"])]
+    runs = [(case, existing) for case in cases
+            for existing in ([False, True] if "{out}" in case["args"] else [False])]
+    # The runs are independent (each has its own scratch folder): one per core.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=options.jobs) as pool:
+        results = list(pool.map(lambda r: run_once(program, r[0], r[1]), runs))
     failures = 0
-    for case in cases:
-        runs = [False, True] if "{out}" in case["args"] else [False]
-        for existing in runs:
-            problems = run_once(program, case, existing)
-            if problems:
-                failures += 1
-                where = f"cases.txt:{case['line']}: patchlight {case['args']}"
-                if existing:
-                    where += " (with an existing output file)"
-                print(f"FAIL {where}")
-                for p in problems:
-                    print(f"     {p}")
+    for (case, existing), problems in zip(runs, results):
+        if problems:
+            failures += 1
+            where = f"cases.txt:{case['line']}: patchlight {case['args']}"
+            if existing:
+                where += " (with an existing output file)"
+            print(f"FAIL {where}")
+            for p in problems:
+                print(f"     {p}")
     print(f"{len(cases)} bad-input cases, {failures} failed runs")
     return 1 if failures else 0
 
