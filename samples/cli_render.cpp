@@ -11,6 +11,7 @@
 #include "render/renderer.h"
 #include "render/scene_file.h"
 #include "shading/materials.h"
+#include "surfaces/bpt_reader.h"
 #include "surfaces/builtin_models.h"
 
 #include <glm/geometric.hpp>
@@ -239,7 +240,9 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->output,
                   "Output image; the extension picks the format (default: the model's name "
                   "with .png, e.g. teapot.png)");
-  cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT (default 1920x1080)");
+  cmd->add_option("--size", args->size,
+                  "Image size WIDTHxHEIGHT, each side 1.." + std::to_string(kMaxImageSide) +
+                      " (default 1920x1080)");
   cmd->add_option("--spp", args->spp,
                   "Samples per pixel, stratified and jittered (rounded to a square; default 16)")
       ->check(CLI::Range(1, kMaxSamplesPerPixel));
@@ -293,6 +296,13 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_flag("--log-scale", args->logScale,
                 "Error mode: logarithmic colour scale over 3 decades below the maximum");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
+  cmd->footer(
+      "Limits: image sides <= " + std::to_string(kMaxImageSide) +
+      " pixels, <= " + std::to_string(kMaxSamplesPerPixel) +
+      " samples per pixel (also in scene files), <= " + std::to_string(kMaxBptPatches) +
+      " patches in a .bpt file, Bezier degree <= " + std::to_string(kMaxBezierDegree) +
+      ". Exit status 1 for bad input, 2 for usage errors; the image is written to a temporary "
+      "file and renamed into place, so a failed render never leaves or replaces a file.");
   return [args] { return RunRender(*args); };
 }
 
