@@ -453,7 +453,11 @@ void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
     for (int j = 0; j < 2; ++j)
       tiled[j] = std::isnan(uv[k][j]) ? 0.0 : std::clamp(uv[k][j], 0.0, double(width));
     double sub[2];
-    const int subFace = param.ConvertCoordToNormalizedSubFace(tiled, sub);
+    // A coordinate inside the tiling's bounds can still name a tile past the last sub-face
+    // (a pentagon tiles 3×2 with 5 sub-faces): Bfr 3.5 then reads past its patch tree and
+    // crashes, so such a point goes to the last sub-face, clamped into it like any other.
+    const int subFace = std::clamp(param.ConvertCoordToNormalizedSubFace(tiled, sub), 0,
+                                   param.GetFaceSize() - 1);
     const glm::dvec2 st = ClampToDomain(glm::dvec2(sub[0], sub[1]), PatchDomain::Quad);
     impl_->EvaluatePoint(rec, subFace, st, out[k], d2);
     // Back from normalized sub-face to tiled coordinates: d/du = 2 d/ds.
