@@ -132,9 +132,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.bpt:5: unexpected end of file: patch 0 needs 4 points, got 2"},
         BadCase{"TruncatedPatches", "2\n1 1\n" PL_QUAD,
                 "bad.bpt:7: unexpected end of file: expected the degrees of patch 1 of 2"},
-        BadCase{"HugeCountNoData", "1000000000000\n1 1\n" PL_QUAD,
+        // The largest count the reader accepts, with one patch of data: nothing is allocated
+        // for the 999999 patches that never come.
+        BadCase{"HugeCountNoData", "1000000\n1 1\n" PL_QUAD,
                 "bad.bpt:7: unexpected end of file: expected the degrees of patch 1 of "
-                "1000000000000"},
+                "1000000"},
+        BadCase{"CountAboveTheLimit", "1000000000000\n1 1\n" PL_QUAD,
+                "bad.bpt:1: expected at most 1000000 patches, got 1000000000000"},
         BadCase{"TrailingGarbage", "1\n1 1\n" PL_QUAD "\nthe end\n",
                 "bad.bpt:8: expected end of file after 1 patches, got 2 tokens starting 'the'"},
         BadCase{"ExtraPoint", "1\n1 1\n" PL_QUAD "1 1 1\n",
