@@ -1,13 +1,15 @@
 # patchlight's entry point. The two commands of the README's Quick start:
 #   make demo   install what is missing, build Release, render the built-in teapot to teapot.png
-#   make test   install what is missing, build Release, run the whole test suite through ctest
+#   make test   install what is missing, build Release, run the whole test suite through ctest,
+#               then the unit tests and the bad-input corpus under ASan + UBSan, and a 30-second
+#               smoke run of each fuzzer (clang is installed by scripts/install-deps.sh)
 # Both are idempotent: a second run installs nothing and rebuilds only what changed.
 
 BUILD_DIR ?= build/release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench clean sanitize fuzz fuzz-smoke
+.PHONY: all deps configure build demo test unit-test samples bench clean sanitize fuzz fuzz-smoke
 
 all: build
 
@@ -25,8 +27,14 @@ build: configure
 demo: build
 	$(BUILD_DIR)/patchlight render -o teapot.png
 
-test: build
+test: unit-test sanitize fuzz-smoke
+
+unit-test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# The lecture notes retold on the teapot: every scene of samples/scenes and a contact sheet.
+samples: build
+	samples/render_samples.sh $(BUILD_DIR)/samples $(BUILD_DIR)/patchlight
 
 bench: build
 	$(BUILD_DIR)/patchlight_bench

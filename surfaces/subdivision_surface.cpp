@@ -456,8 +456,8 @@ void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
     // A coordinate inside the tiling's bounds can still name a tile past the last sub-face
     // (a pentagon tiles 3×2 with 5 sub-faces): Bfr 3.5 then reads past its patch tree and
     // crashes, so such a point goes to the last sub-face, clamped into it like any other.
-    const int subFace = std::clamp(param.ConvertCoordToNormalizedSubFace(tiled, sub), 0,
-                                   param.GetFaceSize() - 1);
+    const int subFace =
+        std::clamp(param.ConvertCoordToNormalizedSubFace(tiled, sub), 0, param.GetFaceSize() - 1);
     const glm::dvec2 st = ClampToDomain(glm::dvec2(sub[0], sub[1]), PatchDomain::Quad);
     impl_->EvaluatePoint(rec, subFace, st, out[k], d2);
     // Back from normalized sub-face to tiled coordinates: d/du = 2 d/ds.

@@ -417,7 +417,10 @@ TEST(SceneShorthands, ParseVec3) {
   EXPECT_EQ(f, glm::vec3(0.5f, 1, 2));
   for (const char* bad : {"1,2", "1,2,3,4", "1,,3", "a,b,c", "1,2,3x", "nan,0,0", "inf,0,0", ""}) {
     EXPECT_FALSE(ParseVec3(bad, &d, &error)) << bad;
-    EXPECT_EQ(error, "\"" + std::string(bad) + "\": expected 3 numbers X,Y,Z");
+    // (Built with append: GCC 12's -Wrestrict misfires on "\"" + std::string(bad) + ....)
+    std::string expected = "\"";
+    expected.append(bad).append("\": expected 3 numbers X,Y,Z");
+    EXPECT_EQ(error, expected);
   }
   EXPECT_FALSE(ParseVec3("1e300,0,0", &f, &error));  // finite double, not a finite float
 }
