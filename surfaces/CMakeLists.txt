@@ -11,6 +11,7 @@ target_sources(surfaces PRIVATE
   builtin_models.cpp
   model_info.cpp
   model_loader.cpp
+  text_tokens.cpp
 )
 
 # Parameter-space tessellation (grids at given edge rates, stitched), and the closed-form

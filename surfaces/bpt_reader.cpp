@@ -1,5 +1,7 @@
 #include "surfaces/bpt_reader.h"
 
+#include "surfaces/text_tokens.h"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -24,7 +26,7 @@ class LineReader {
       const std::string_view line = text_.substr(pos_, end - pos_);
       pos_ = end + 1;
       ++line_;
-      Tokenize(line, tokens);
+      detail::SplitTokens(line, tokens);
       if (!tokens.empty()) return true;
     }
     return false;
@@ -39,52 +41,22 @@ class LineReader {
   }
 
  private:
-  static void Tokenize(std::string_view line, std::vector<std::string_view>& tokens) {
-    tokens.clear();
-    size_t i = 0;
-    auto space = [](char c) {
-      return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-    };
-    while (i < line.size()) {
-      while (i < line.size() && space(line[i])) ++i;
-      size_t j = i;
-      while (j < line.size() && !space(line[j])) ++j;
-      if (j > i) tokens.push_back(line.substr(i, j - i));
-      i = j;
-    }
-  }
-
   std::string_view text_;
   size_t pos_ = 0;
   int line_ = 0;
 };
 
-// Quotes a token for a message, cut short so a binary file gives a one-line message.
 std::string Quote(std::string_view token) {
-  std::string s;
-  for (char c : token.substr(0, 24)) s += (c >= 32 && c < 127) ? c : '?';
-  if (token.size() > 24) s += "...";
-  return "'" + s + "'";
+  return detail::QuoteToken(token, 24);
 }
 
-enum class Parse { Ok, NotANumber, NotFinite };
-
+using Parse = detail::NumberParse;
 Parse ParseDouble(std::string_view token, double& out) {
-  const char* first = token.data();
-  const char* last = token.data() + token.size();
-  if (first != last && *first == '+') ++first;  // from_chars rejects a leading '+'
-  const auto [ptr, ec] = std::from_chars(first, last, out);
-  if (ec == std::errc::result_out_of_range) return Parse::NotFinite;
-  if (ec != std::errc() || ptr != last) return Parse::NotANumber;
-  return std::isfinite(out) ? Parse::Ok : Parse::NotFinite;
+  return detail::ParseNumber(token, out);
 }
 
 bool ParseInt(std::string_view token, long long& out) {
-  const char* first = token.data();
-  const char* last = token.data() + token.size();
-  if (first != last && *first == '+') ++first;
-  const auto [ptr, ec] = std::from_chars(first, last, out);
-  return ec == std::errc() && ptr == last;
+  return detail::ParseInteger(token, out);
 }
 
 class BptParser {

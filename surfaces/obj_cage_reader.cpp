@@ -1,5 +1,7 @@
 #include "surfaces/obj_cage_reader.h"
 
+#include "surfaces/text_tokens.h"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -13,45 +15,21 @@
 namespace patchlight {
 namespace {
 
-// Splits a line into whitespace-separated tokens, dropping a `#` comment.
-std::vector<std::string_view> Tokenize(std::string_view line) {
-  if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-  std::vector<std::string_view> tokens;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-  return tokens;
-}
-
-// The whole token must be a number; from_chars rejects a leading '+', so skip it by hand.
-bool ParseDouble(std::string_view token, double& value) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc() && ptr == end;
-}
+using detail::NumberParse;
+using detail::ParseNumber;
 
 bool ParseInt(std::string_view token, int& value) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc() && ptr == end;
+  return detail::ParseInteger(token, value);
 }
 
-// Built by appending: GCC 12 warns falsely (-Wrestrict, its bug 105329) on "lit" + string&&.
-// Bytes outside printable ASCII become '?' and long tokens are cut, so a binary or non-UTF-8
-// file still gives a short one-line message that cannot drive a terminal.
+// Tokens of a line without its `#` comment.
+std::vector<std::string_view> Tokenize(std::string_view line) {
+  if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+  return detail::SplitTokens(line);
+}
+
 std::string Quoted(std::string_view s) {
-  constexpr size_t kMaxQuoted = 40;
-  std::string quoted(1, '\'');
-  for (char c : s.substr(0, kMaxQuoted)) quoted.push_back(c >= 32 && c < 127 ? c : '?');
-  if (s.size() > kMaxQuoted) quoted.append("...");
-  quoted.push_back('\'');
-  return quoted;
+  return detail::QuoteToken(s);
 }
 
 // A `t` line kept until all faces are known (crease pairs are checked against the edges).
@@ -129,18 +107,19 @@ class Parser {
     }
     double xyz[3];
     for (int k = 0; k < 3; ++k) {
-      if (!ParseDouble(tok[k + 1], xyz[k])) {
+      const NumberParse parsed = ParseNumber(tok[k + 1], xyz[k]);
+      if (parsed == NumberParse::NotANumber) {
         Fail(line, "expected a number for vertex coordinate, got " + Quoted(tok[k + 1]));
         return false;
       }
-      if (!std::isfinite(xyz[k])) {
+      if (parsed == NumberParse::NotFinite) {
         Fail(line, "vertex coordinate " + Quoted(tok[k + 1]) + " is not finite");
         return false;
       }
     }
     for (size_t k = 4; k <= n; ++k) {
       double ignored;
-      if (!ParseDouble(tok[k], ignored)) {
+      if (ParseNumber(tok[k], ignored) == NumberParse::NotANumber) {
         Fail(line, "expected a number, got " + Quoted(tok[k]));
         return false;
       }
@@ -243,11 +222,12 @@ class Parser {
     }
     for (int k = 0; k < counts[1]; ++k, ++t) {
       double value;
-      if (!ParseDouble(tok[t], value)) {
+      const NumberParse parsed = ParseNumber(tok[t], value);
+      if (parsed == NumberParse::NotANumber) {
         Fail(line, "expected a number in tag " + Quoted(tag.name) + ", got " + Quoted(tok[t]));
         return false;
       }
-      if (!std::isfinite(value)) {
+      if (parsed == NumberParse::NotFinite) {
         Fail(line, "value " + Quoted(tok[t]) + " in tag " + Quoted(tag.name) + " is not finite");
         return false;
       }

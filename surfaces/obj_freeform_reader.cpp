@@ -5,6 +5,7 @@
 #include "surfaces/obj_freeform_reader.h"
 
 #include "surfaces/bspline.h"
+#include "surfaces/text_tokens.h"
 
 #include <algorithm>
 #include <cctype>
@@ -54,38 +55,20 @@ std::vector<LogicalLine> SplitLines(std::string_view text) {
 }
 
 std::vector<std::string_view> Tokenize(std::string_view line) {
-  std::vector<std::string_view> tokens;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-  return tokens;
+  return detail::SplitTokens(line);
 }
 
-// The whole token must be a finite number; from_chars rejects a leading '+', so skip it.
+// The whole token must be a finite number.
 bool ParseDouble(std::string_view token, double& value) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc() && ptr == end && std::isfinite(value);
+  return detail::ParseNumber(token, value) == detail::NumberParse::Ok;
 }
 
 bool ParseInt(std::string_view token, int& value) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc() && ptr == end;
+  return detail::ParseInteger(token, value);
 }
 
 std::string Quoted(std::string_view s) {
-  std::string quoted(1, '\'');
-  for (char c : s.substr(0, 24)) quoted.push_back((c >= 32 && c < 127) ? c : '?');
-  if (s.size() > 24) quoted.append("...");
-  quoted.push_back('\'');
-  return quoted;
+  return detail::QuoteToken(s, 24);
 }
 
 std::string Num(double x) {
