@@ -27,8 +27,14 @@ std::string Lower(std::string s) {
 // A temporary name beside the target, unique per process and call, keeping the extension.
 std::string TempPath(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
-  const std::string name = "." + target.stem().string() + ".tmp" + std::to_string(getpid()) + "-" +
-                           std::to_string(counter++) + target.extension().string();
+  // Appended, not "." + ...: GCC 12's -Wrestrict misfires on a literal + std::string&& chain.
+  std::string name = ".";
+  name.append(target.stem().string())
+      .append(".tmp")
+      .append(std::to_string(getpid()))
+      .append("-")
+      .append(std::to_string(counter++))
+      .append(target.extension().string());
   return (target.parent_path() / name).string();
 }
 
