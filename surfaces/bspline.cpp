@@ -60,8 +60,12 @@ std::vector<glm::dvec4> Homogeneous(const BSplineSurface& s) {
 //   Q_j = P_{j−1}                          for j ≥ k + 1.
 void InsertKnotInRows(std::vector<double>& T, int p, std::vector<glm::dvec4>& net, int rows,
                       int& cols, double t) {
-  const int k = static_cast<int>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
-  assert(k >= p && k < static_cast<int>(T.size()) - 1);
+  int k = static_cast<int>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+  // At the right end of the domain (t = T_n of an unclamped vector) that span is past the last
+  // control point (the formula would read P_n); use the span that ends at t instead,
+  // T_k < t ≤ T_{k+1}, for which Boehm's formula holds as well.
+  if (k >= cols) k = static_cast<int>(std::lower_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+  assert(k >= p && k < cols);
   std::vector<glm::dvec4> out(static_cast<size_t>(rows) * (cols + 1));
   for (int i = 0; i < rows; ++i) {
     const glm::dvec4* P = &net[static_cast<size_t>(i) * cols];
