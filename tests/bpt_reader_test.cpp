@@ -1,5 +1,5 @@
-// The .bpt reader: the real models parse to what /work/shared/data/README.md documents, and
-// each class of bad input gives its message with the right line number.
+// The .bpt reader: the real models parse to what samples/models/README.md and tests/data/ document,
+// and each class of bad input gives its message with the right line number.
 #include "surfaces/bpt_reader.h"
 
 #include "surfaces/builtin_models.h"

@@ -124,7 +124,7 @@ TEST(NormalTest, AnalyticBuiltinsMatchTheirClosedFormNormals) {
 }
 
 TEST(NormalTest, TeapotKnobAndBottomHaveVerticalNormalsAlongTheirCollapsedEdge) {
-  // /work/shared/data/README.md: knob patches 20-23 have row i = 0 collapsed to (0,0,3.15);
+  // samples/models/README.md: knob patches 20-23 have row i = 0 collapsed to (0,0,3.15);
   // bottom patches 28-31 have row i = 0 collapsed to (0,0,0). Row i = 0 is v = 0.
   std::string error;
   const auto teapot = BuiltinModel("builtin:teapot", &error);

@@ -65,7 +65,8 @@ TEST(ObjCageReader, EveryTestShapeLoads) {
   std::string error;
   auto car = ReadObjCageFile(kDataDir + "catmark_car.obj", error);
   ASSERT_TRUE(car) << error;
-  // Counts from /work/shared/data/README.md: 1642 vertices, 1575 quads, 314 crease tags.
+  // Counts from an independent parser (OpenSubdiv shapes, tests/data/subdiv/README.md): 1642
+  // vertices, 1575 quads, 314 crease tags.
   EXPECT_EQ(car->NumVertices(), 1642);
   EXPECT_EQ(car->NumFaces(), 1575);
   EXPECT_EQ(car->creases.size(), 314u);

@@ -899,7 +899,7 @@ TEST(SubdivisionSurface, HolesHaveNoPatches) {
 }
 
 TEST(SubdivisionSurface, InfoCountsMatchTheShapeTable) {
-  // Counts from /work/shared/data/README.md (checked there with an independent parser).
+  // Counts checked with an independent parser when the shapes were converted.
   auto car = Load("catmark_car");
   ASSERT_TRUE(car);
   EXPECT_EQ(car->Info().faces, 1575);
