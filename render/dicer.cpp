@@ -163,18 +163,6 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
     }
   }
   out->x0 = x0, out->y0 = y0, out->x1 = x1, out->y1 = y1;
-  if (options.keepWorld) {
-    const glm::dmat3 normalFromObject = glm::transpose(glm::inverse(glm::dmat3(worldFromObject)));
-    out->worldP.resize(samples.size());
-    out->worldN.resize(samples.size());
-    for (size_t k = 0; k < samples.size(); ++k) {
-      out->worldP[k] = glm::vec3(ToWorld(worldFromObject, samples[k].P));
-      const glm::dvec3 n = normalFromObject * samples[k].N;
-      const double len = glm::length(n);
-      const bool ok = samples[k].normalDefined && len > 0.0 && std::isfinite(len);
-      out->worldN[k] = ok ? glm::vec3(n / len) : glm::vec3(0.0f);
-    }
-  }
   out->triangles = std::move(tess.triangles);
 
   // Chunks of consecutive triangles (the tessellation emits them row by row, so a chunk is a

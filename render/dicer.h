@@ -26,9 +26,6 @@ struct DiceOptions {
   double nearDepth = 1e-6;   ///< vertices nearer than this are "behind the eye"
   /// Patches whose raster bounds miss [−margin, W+margin]×[−margin, H+margin] are culled.
   double margin = 2.0;
-  /// Also keep each vertex's world position and exact world normal (DicedPatch::worldP,
-  /// worldN), for the modes that shade the mesh rather than the surface.
-  bool keepWorld = false;
   /// Cull patches outside the view (CullPatch). Off only to check that culling is exact.
   bool cull = true;
 };
@@ -56,12 +53,6 @@ struct DicedPatch {
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<MicropolygonChunk> chunks;
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< raster bounds of the vertices in front of the eye
-  /// With DiceOptions::keepWorld: per vertex, world position and exact unit world normal in
-  /// the patch's orientation ((0,0,0) where the surface has none; flipNormals not applied).
-  std::vector<glm::vec3> worldP, worldN;
-  /// Filled by the renderer for the mesh modes: per-vertex mesh normal (mesh-normal Phong) or
-  /// lit colour (Gouraud).
-  std::vector<glm::vec3> vertexData;
 };
 
 /// The rate an edge needs: ceil(projected length / shadingRate) clamped to [1, maxRate], with

@@ -159,8 +159,6 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
       glm::length(camDesc.eye - bounds.Center()) + glm::length(bounds.Diagonal());
   dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);
   const float nearDepth = float(dice.nearDepth);
-  // The mesh modes read their normals from setup.meshes, not from the diced grid.
-  dice.keepWorld = false;
 
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   stats.threads = arena.max_concurrency();
