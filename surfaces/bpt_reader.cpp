@@ -4,8 +4,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 #include <vector>
 
@@ -170,18 +168,9 @@ std::shared_ptr<BezierPatchSet> ReadBptText(std::string_view text, const std::st
 }
 
 std::shared_ptr<BezierPatchSet> ReadBptFile(const std::string& path, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (error) *error = path + ": cannot open file";
-    return nullptr;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    if (error) *error = path + ": read error";
-    return nullptr;
-  }
-  return ReadBptText(buffer.str(), path, error);
+  std::string text;
+  if (!detail::ReadTextFile(path, &text, error)) return nullptr;
+  return ReadBptText(text, path, error);
 }
 
 }  // namespace patchlight

@@ -7,8 +7,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <sstream>
 #include <unordered_map>
 #include <utility>
 
@@ -425,18 +423,9 @@ std::optional<ObjCage> ReadObjCageText(std::string_view text, std::string_view d
 }
 
 std::optional<ObjCage> ReadObjCageFile(const std::string& path, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open file";
-    return std::nullopt;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    error = path + ": read error";
-    return std::nullopt;
-  }
-  return ReadObjCageText(text.str(), path, error);
+  std::string text;
+  if (!detail::ReadTextFile(path, &text, &error)) return std::nullopt;
+  return ReadObjCageText(text, path, error);
 }
 
 }  // namespace patchlight

@@ -11,7 +11,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <span>
 #include <sstream>
@@ -449,18 +448,9 @@ std::optional<ObjFreeformModel> ReadObjFreeformText(std::string_view text,
 }
 
 std::optional<ObjFreeformModel> ReadObjFreeformFile(const std::string& path, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open file";
-    return std::nullopt;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    error = path + ": read error";
-    return std::nullopt;
-  }
-  return ReadObjFreeformText(text.str(), path, error);
+  std::string text;
+  if (!detail::ReadTextFile(path, &text, &error)) return std::nullopt;
+  return ReadObjFreeformText(text, path, error);
 }
 
 }  // namespace patchlight

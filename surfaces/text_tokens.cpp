@@ -4,9 +4,27 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace patchlight::detail {
+
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (error) *error = path + ": cannot open file";
+    return false;
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) {
+    if (error) *error = path + ": read error";
+    return false;
+  }
+  *text = std::move(buffer).str();
+  return true;
+}
 
 void SplitTokens(std::string_view line, std::vector<std::string_view>& tokens) {
   tokens.clear();

@@ -1,6 +1,6 @@
 // patchlight — surfaces: the pieces every text model reader shares (.bpt, OBJ cages, OBJ
-// free-form): splitting a line into tokens, reading a whole token as a number, and quoting a
-// token in a one-line error message.
+// free-form): reading the file, splitting a line into tokens, reading a whole token as a
+// number, and quoting a token in a one-line error message.
 #pragma once
 
 #include <charconv>
@@ -9,6 +9,10 @@
 #include <vector>
 
 namespace patchlight::detail {
+
+/// Reads the whole file at `path` into *text; false and "<path>: cannot open file" or
+/// "<path>: read error" in *error otherwise.
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error);
 
 /// The whitespace-separated tokens of `line`, as views into it (`tokens` is cleared first).
 void SplitTokens(std::string_view line, std::vector<std::string_view>& tokens);
