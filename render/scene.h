@@ -70,6 +70,16 @@ enum class RenderMode {
   Error,
 };
 
+/// How often the shading pass evaluates the surface and the lights.
+enum class ShadeFrequency {
+  /// Once per pixel and visible patch, at the mean (u,v) of the patch's covered samples in that
+  /// pixel (what multisampling does); every one of those samples takes that colour.
+  PerPixel,
+  /// Once per sample, at the sample's own (u,v): the reference the per-pixel result is checked
+  /// against (tests/render_test.cpp states the threshold).
+  PerSample,
+};
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Phong;
   int width = 1920;
@@ -81,6 +91,7 @@ struct RenderOptions {
   double shadingRate = 1.0;         ///< target micropolygon edge length, pixels
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
   int threads = 0;    ///< 0: all cores
+  ShadeFrequency shade = ShadeFrequency::PerSample;
   /// The mesh modes (facet, gouraud, phong-mesh, error) shade from a NormalMesh of each object:
   /// meshLevel × meshLevel cells per patch, vertex normals by meshNormals. Visibility still
   /// comes from the fine dicing; only the normal (or Gouraud's colour) comes from the mesh.
