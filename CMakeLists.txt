@@ -46,6 +46,8 @@ add_subdirectory(surfaces)
 add_subdirectory(shading)
 add_subdirectory(render)
 add_subdirectory(samples)
+# cmake --install: headers, libraries, the program and the patchlight CMake package.
+include(Install)  # cmake/Install.cmake
 
 if(PATCHLIGHT_BUILD_TESTS)
   enable_testing()

@@ -75,3 +75,12 @@ endif()
 target_sources(unit_tests PRIVATE
   modes_test.cpp
 )
+# The installed package links (issue 8): cmake --install into <build>/link_test/prefix, then
+# samples/link_example, a separate project, built against it with find_package and run.
+add_test(NAME install_link_example
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG>
+                 -DGENERATOR=${CMAKE_GENERATOR} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_link_test.cmake)
+set_tests_properties(install_link_example PROPERTIES TIMEOUT 300)

@@ -1,0 +1,69 @@
+# `cmake --install <build> --prefix P` (issue 8): patchlight as a library another project links.
+#
+#   P/include/patchlight/{surfaces,shading,render}/*.h   the public headers, repo-rooted:
+#                                                        #include "render/renderer.h"
+#   P/lib/libpatchlight_{surfaces,shading,render}.a      the three libraries (static by default)
+#   P/bin/patchlight                                     the command-line program
+#   P/lib/cmake/patchlight/                              patchlightConfig.cmake, ...Version,
+#                                                        patchlightTargets.cmake, FindOpenSubdiv
+#
+# A consumer writes find_package(patchlight REQUIRED) and
+# target_link_libraries(app PRIVATE patchlight::render) and gets the include path, surfaces,
+# shading and every third-party library the static archives need (samples/link_example).
+#
+# Nothing generated needs installing: the built-in teapot's text (generated/teapot_data.cpp)
+# is compiled into the surfaces archive, and no public header is generated.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(PATCHLIGHT_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/patchlight")
+
+# The installed include root keeps the repository's layout under include/patchlight, so the
+# same #include lines work in the tree and against an installed prefix.
+target_include_directories(patchlight_root INTERFACE
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/patchlight>)
+
+# Installed archives get a prefixed file name: a bare librender.a in /usr/local/lib would
+# collide with any other project's "render". Target names inside the export stay short.
+foreach(_lib surfaces shading render)
+  set_target_properties(${_lib} PROPERTIES OUTPUT_NAME patchlight_${_lib} EXPORT_NAME ${_lib})
+endforeach()
+# The two INTERFACE helpers travel in the export because the archives name them: patchlight_root
+# carries the include path; patchlight_warnings is a PRIVATE link, which a static library
+# records as $<LINK_ONLY:...> (it adds no flags to the consumer).
+set_target_properties(patchlight_root PROPERTIES EXPORT_NAME root)
+set_target_properties(patchlight_warnings PROPERTIES EXPORT_NAME warnings)
+
+install(TARGETS surfaces shading render patchlight_root patchlight_warnings
+  EXPORT patchlightTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS patchlight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Headers by folder rather than by list, so a header added next month is installed too.
+foreach(_dir surfaces shading render)
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${_dir}/"
+    DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/patchlight/${_dir}"
+    FILES_MATCHING PATTERN "*.h")
+endforeach()
+
+install(EXPORT patchlightTargets
+  NAMESPACE patchlight::
+  FILE patchlightTargets.cmake
+  DESTINATION "${PATCHLIGHT_INSTALL_CMAKEDIR}")
+
+configure_package_config_file(
+  "${PROJECT_SOURCE_DIR}/cmake/patchlightConfig.cmake.in"
+  "${PROJECT_BINARY_DIR}/patchlightConfig.cmake"
+  INSTALL_DESTINATION "${PATCHLIGHT_INSTALL_CMAKEDIR}")
+# 0.x: only the same minor version is compatible (the API still moves between minors).
+write_basic_package_version_file(
+  "${PROJECT_BINARY_DIR}/patchlightConfigVersion.cmake"
+  VERSION "${PROJECT_VERSION}"
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${PROJECT_BINARY_DIR}/patchlightConfig.cmake"
+  "${PROJECT_BINARY_DIR}/patchlightConfigVersion.cmake"
+  "${PROJECT_SOURCE_DIR}/cmake/FindOpenSubdiv.cmake"
+  DESTINATION "${PATCHLIGHT_INSTALL_CMAKEDIR}")
