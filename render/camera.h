@@ -33,14 +33,21 @@ class Camera {
   /// orthographic camera the same everywhere (the reverse of the view direction).
   glm::dvec3 ToEye(const glm::dvec3& pWorld) const;
 
+  /// The view matrix, glm::lookAt(eye, target, up).
   const glm::dmat4& cameraFromWorld() const { return cameraFromWorld_; }
+  /// Its inverse.
   const glm::dmat4& worldFromCamera() const { return worldFromCamera_; }
+  /// True for Projection::Orthographic.
   bool Orthographic() const { return desc_.projection == Projection::Orthographic; }
+  /// The description the camera was built from.
   const CameraDesc& Desc() const { return desc_; }
+  /// The eye position, world space.
   glm::dvec3 Eye() const { return desc_.eye; }
   /// Unit viewing direction in world space (from the eye toward the target).
   glm::dvec3 Forward() const { return forward_; }
+  /// Image width in pixels.
   int Width() const { return width_; }
+  /// Image height in pixels.
   int Height() const { return height_; }
   /// Pixels per camera-space unit at depth 1 (perspective) or everywhere (orthographic).
   double PixelsPerUnit() const { return scale_; }

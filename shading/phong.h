@@ -19,7 +19,11 @@
 
 namespace patchlight {
 
-enum class SpecularModel { Phong, Blinn };
+/// Which specular term Shade uses.
+enum class SpecularModel {
+  Phong,  ///< max(0, R·V)^n, R = 2(L·N)N − L
+  Blinn,  ///< max(0, N·H)^n, H = (L+V)/|L+V|
+};
 
 /// A named material: I = ka·C·Ia + kd·C·(L·N) + ks·S·spec.
 struct Material {
@@ -33,7 +37,12 @@ struct Material {
   glm::vec3 specularColor{1.0f};  ///< S, linear RGB
 };
 
-enum class LightType { Point, Directional, Spot };
+/// The kinds of light source.
+enum class LightType {
+  Point,        ///< at `position`, shining every way, attenuated with distance
+  Directional,  ///< from infinitely far along `direction`: no attenuation, L = −direction
+  Spot,         ///< a point light limited to a cone about `direction` (SpotFactor)
+};
 
 /// A light source. Which fields matter depends on the type.
 struct Light {

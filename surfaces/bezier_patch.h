@@ -44,8 +44,11 @@ class BezierPatch {
   BezierPatch(int degreeU, int degreeV, std::vector<glm::dvec3> points,
               std::vector<double> weights = {});
 
+  /// Degree in u (along a row: DegreeU()+1 points per row).
   int DegreeU() const { return degreeU_; }
+  /// Degree in v (DegreeV()+1 rows).
   int DegreeV() const { return degreeV_; }
+  /// True if the patch has weights (a rational patch).
   bool IsRational() const { return !weights_.empty(); }
   /// Control point P[i][j] (i = row, v direction; j = column, u direction).
   const glm::dvec3& Point(int i, int j) const { return points_[i * (degreeU_ + 1) + j]; }
@@ -53,7 +56,9 @@ class BezierPatch {
   double Weight(int i, int j) const {
     return weights_.empty() ? 1.0 : weights_[i * (degreeU_ + 1) + j];
   }
+  /// All control points, row-major (index i·(DegreeU()+1) + j).
   const std::vector<glm::dvec3>& Points() const { return points_; }
+  /// All weights in the same order; empty for a polynomial patch.
   const std::vector<double>& Weights() const { return weights_; }
 
   /// Bounds of the control net (the patch lies in its convex hull, weights being positive).
@@ -107,7 +112,9 @@ class BezierPatch {
 /// A list of Bézier patches: what the .bpt reader and the built-in models return.
 class BezierPatchSet final : public PatchSet {
  public:
+  /// An empty set; fill it with Add.
   BezierPatchSet() = default;
+  /// A set of the given patches, in order (patch k is patches[k]).
   explicit BezierPatchSet(std::vector<BezierPatch> patches) : patches_(std::move(patches)) {}
 
   int NumPatches() const override { return static_cast<int>(patches_.size()); }
@@ -116,8 +123,11 @@ class BezierPatchSet final : public PatchSet {
                 std::span<SecondDerivatives> second = {}) const override;
   Bounds3 PatchBounds(int patch) const override;
 
+  /// Patch `patch` (0 ≤ patch < NumPatches()).
   const BezierPatch& Patch(int patch) const { return patches_[patch]; }
+  /// Every patch, in index order.
   const std::vector<BezierPatch>& Patches() const { return patches_; }
+  /// Appends a patch; it gets index NumPatches()−1. Not thread-safe against Evaluate.
   void Add(BezierPatch p) { patches_.push_back(std::move(p)); }
 
   /// True if any patch is rational.

@@ -30,8 +30,8 @@ namespace patchlight {
 
 /// A B-spline (or, with weights, NURBS) surface.
 struct BSplineSurface {
-  int degreeU = 3;
-  int degreeV = 3;
+  int degreeU = 3;                 ///< degree in u, 1..kMaxBezierDegree
+  int degreeV = 3;                 ///< degree in v, 1..kMaxBezierDegree
   int numU = 0;                    ///< control points per row (u direction)
   int numV = 0;                    ///< rows (v direction)
   std::vector<double> knotsU;      ///< numU + degreeU + 1 values

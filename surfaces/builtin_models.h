@@ -24,8 +24,11 @@
 
 namespace patchlight {
 
+/// The prefix that names a built-in model rather than a file.
 inline constexpr std::string_view kBuiltinPrefix = "builtin:";
+/// builtin:torus's distance from the z axis to the tube's centre circle.
 inline constexpr double kTorusMajorRadius = 1.0;
+/// builtin:torus's tube radius.
 inline constexpr double kTorusMinorRadius = 0.25;
 
 /// The names BuiltinModel accepts, with the prefix ("builtin:teapot", ...), for --help.

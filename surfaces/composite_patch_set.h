@@ -26,7 +26,9 @@ class CompositePatchSet final : public PatchSet {
                 std::span<SecondDerivatives> second = {}) const override;
   Bounds3 PatchBounds(int patch) const override;
 
+  /// Number of parts, empty ones included.
   int NumParts() const { return static_cast<int>(parts_.size()); }
+  /// Part `part`, as given to the constructor.
   const std::shared_ptr<const PatchSet>& Part(int part) const { return parts_[part]; }
   /// The part a patch belongs to and its index within that part.
   std::pair<int, int> Locate(int patch) const;

@@ -77,8 +77,8 @@ enum MeshVertexFlag : std::uint8_t {
 
 /// A patch's (u,v) for a mesh vertex.
 struct MeshVertexRef {
-  int patch = 0;
-  glm::dvec2 uv{0.0};
+  int patch = 0;       ///< patch index in the PatchSet
+  glm::dvec2 uv{0.0};  ///< parameter point in that patch's domain
 };
 
 /// Barycentric location of a point in a mesh triangle.
@@ -89,19 +89,19 @@ struct MeshHit {
 
 /// A welded triangle mesh of a PatchSet, with one normal method's normals.
 struct NormalMesh {
-  int level = 0;
-  int numPatches = 0;
-  std::vector<PatchDomain> patchDomains;
-  std::vector<glm::dvec3> positions;
+  int level = 0;                          ///< MeshOptions::level it was built at
+  int numPatches = 0;                     ///< of the PatchSet
+  std::vector<PatchDomain> patchDomains;  ///< per patch
+  std::vector<glm::dvec3> positions;      ///< per welded vertex, object space
   /// One (patch, u, v) per vertex (its first occurrence; a welded vertex has several).
   std::vector<MeshVertexRef> vertexRefs;
   /// The exact unit normal of the surface at the vertex ((0,0,0) with kVertexNoNormal).
   std::vector<glm::dvec3> exactNormals;
   std::vector<std::uint8_t> vertexFlags;                ///< MeshVertexFlag bits
   std::vector<std::array<std::uint32_t, 3>> triangles;  ///< counter-clockwise, zero-area dropped
-  std::vector<int> trianglePatch;
-  std::vector<std::array<glm::dvec2, 3>> triangleUV;  ///< corners' (u,v) in trianglePatch
-  std::vector<std::uint32_t> patchTriangleStart;      ///< numPatches + 1 entries
+  std::vector<int> trianglePatch;                       ///< the patch each triangle lies on
+  std::vector<std::array<glm::dvec2, 3>> triangleUV;    ///< corners' (u,v) in trianglePatch
+  std::vector<std::uint32_t> patchTriangleStart;        ///< numPatches + 1 entries
   /// For Locate: per patch, level² cells × 2 slots, the triangle index or −1 (none/dropped).
   std::vector<std::int32_t> cellTriangles;
   std::vector<glm::dvec3> triangleNormals;  ///< unit ((0,0,0) never: zero-area ones dropped)

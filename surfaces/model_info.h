@@ -37,12 +37,14 @@ struct DegenerateFeature {
   glm::dvec3 normal{0.0};     ///< the normal at the edge midpoint / corner if defined
 };
 
+/// The sign of a model's signed volume: whether N = dPdu × dPdv points out of it.
 enum class Orientation { Outward, Inward, Unclear };
 
+/// What AnalyzeModel found.
 struct ModelInfo {
   int numPatches = 0;
-  int numTrianglePatches = 0;
-  Bounds3 bounds;
+  int numTrianglePatches = 0;     ///< patches over the unit triangle (Loop faces)
+  Bounds3 bounds;                 ///< PatchSet::Bounds() (conservative)
   double area = 0.0;              ///< ∫ |dPdu × dPdv| du dv over all patches
   double signedVolume = 0.0;      ///< (1/3)∫ (P − c)·N dA
   double orientationScore = 0.0;  ///< signedVolume / (1/3)∫ |(P − c)·N| dA, in [−1, 1]
@@ -50,6 +52,7 @@ struct ModelInfo {
   std::vector<DegenerateFeature> degenerate;
 };
 
+/// How thoroughly AnalyzeModel samples; the defaults suit `patchlight info`.
 struct ModelInfoOptions {
   int gaussPoints = 8;  ///< Gauss-Legendre points per direction per cell
   int cells = 4;        ///< cells per direction per patch (composite rule)
@@ -64,6 +67,7 @@ ModelInfo AnalyzeModel(const PatchSet& surface, const ModelInfoOptions& options 
 
 /// "outward", "inward", "unclear".
 const char* ToString(Orientation o);
+/// "collapsed edge", "degenerate edge", "degenerate corner".
 const char* ToString(DegenerateKind k);
 
 /// A human-readable multi-line report (no trailing newline), for `patchlight info`.

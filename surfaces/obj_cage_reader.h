@@ -65,14 +65,14 @@ struct CageCorner {
 
 /// A polygon cage with subdivision tags, 0-based throughout.
 struct ObjCage {
-  std::string name;  ///< display name used in messages (file name)
-  std::vector<glm::dvec3> positions;
-  std::vector<int> faceSizes;    ///< vertices per face
-  std::vector<int> faceIndices;  ///< all faces' vertex indices, concatenated
-  std::vector<int> faceLines;    ///< 1-based source line of each face (for messages)
-  std::vector<CageCrease> creases;
-  std::vector<CageCorner> corners;
-  std::vector<int> holes;  ///< faces without a limit surface
+  std::string name;                   ///< display name used in messages (file name)
+  std::vector<glm::dvec3> positions;  ///< the `v` lines, in order
+  std::vector<int> faceSizes;         ///< vertices per face
+  std::vector<int> faceIndices;       ///< all faces' vertex indices, concatenated
+  std::vector<int> faceLines;         ///< 1-based source line of each face (for messages)
+  std::vector<CageCrease> creases;    ///< `t crease`, one entry per vertex pair
+  std::vector<CageCorner> corners;    ///< `t corner`, one entry per vertex
+  std::vector<int> holes;             ///< faces without a limit surface
   BoundaryInterpolation boundary = BoundaryInterpolation::EdgeOnly;
   CreaseMethod creaseMethod = CreaseMethod::Normal;
   bool smoothTriangles = false;  ///< Catmull-Clark: OpenSubdiv's TRI_SUB_SMOOTH rule

@@ -30,17 +30,22 @@ struct Bounds3 {
   glm::dvec3 min{std::numeric_limits<double>::infinity()};
   glm::dvec3 max{-std::numeric_limits<double>::infinity()};
 
+  /// True until the first Extend (or when min > max on any axis).
   bool Empty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
+  /// Grows the box to contain `p`.
   void Extend(const glm::dvec3& p) {
     min = glm::dvec3(std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z));
     max = glm::dvec3(std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z));
   }
+  /// Grows the box to contain `b` (an empty `b` changes nothing).
   void Extend(const Bounds3& b) {
     if (b.Empty()) return;
     Extend(b.min);
     Extend(b.max);
   }
+  /// max − min; (0,0,0) for an empty box.
   glm::dvec3 Diagonal() const { return Empty() ? glm::dvec3(0.0) : max - min; }
+  /// The midpoint of min and max; (0,0,0) for an empty box.
   glm::dvec3 Center() const { return Empty() ? glm::dvec3(0.0) : 0.5 * (min + max); }
 };
 
@@ -52,9 +57,9 @@ enum class PatchDomain {
 
 /// Position, first derivatives and unit normal at one (u,v).
 struct SurfaceSample {
-  glm::dvec3 P{0.0};
-  glm::dvec3 dPdu{0.0};
-  glm::dvec3 dPdv{0.0};
+  glm::dvec3 P{0.0};     ///< position, in the PatchSet's (object) space
+  glm::dvec3 dPdu{0.0};  ///< ∂P/∂u, along a control-net row
+  glm::dvec3 dPdv{0.0};  ///< ∂P/∂v, across rows
   /// Unit normal in the orientation of dPdu × dPdv, the limit at degenerate points;
   /// (0,0,0) when normalDefined is false.
   glm::dvec3 N{0.0};
@@ -64,9 +69,9 @@ struct SurfaceSample {
 
 /// Second derivatives at one (u,v).
 struct SecondDerivatives {
-  glm::dvec3 d2Pduu{0.0};
-  glm::dvec3 d2Pduv{0.0};
-  glm::dvec3 d2Pdvv{0.0};
+  glm::dvec3 d2Pduu{0.0};  ///< ∂²P/∂u²
+  glm::dvec3 d2Pduv{0.0};  ///< ∂²P/∂u∂v
+  glm::dvec3 d2Pdvv{0.0};  ///< ∂²P/∂v²
 };
 
 /// A list of patches. The hot call is batched: one virtual call evaluates a span of (u,v).
@@ -74,7 +79,9 @@ class PatchSet {
  public:
   virtual ~PatchSet() = default;
 
+  /// Number of patches; patch indices run 0..NumPatches()−1.
   virtual int NumPatches() const = 0;
+  /// The parameter domain of patch `patch` (the unit square, or the unit triangle for Loop).
   virtual PatchDomain Domain(int patch) const = 0;
 
   /// Evaluates patch `patch` at every uv[k] into out[k] (out.size() == uv.size()). When

@@ -18,6 +18,7 @@ bool ReadTextFile(const std::string& path, std::string* text, std::string* error
 void SplitTokens(std::string_view line, std::vector<std::string_view>& tokens);
 std::vector<std::string_view> SplitTokens(std::string_view line);
 
+/// ParseNumber's outcome.
 enum class NumberParse { Ok, NotANumber, NotFinite };
 
 /// Reads the whole token as a double (a leading '+' is allowed). NotFinite for NaN, Inf and
