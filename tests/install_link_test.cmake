@@ -1,7 +1,8 @@
 # The installed package links (issue 8), end to end:
 #   1. cmake --install BUILD_DIR into a fresh prefix BUILD_DIR/link_test/prefix;
-#   2. the installed tree has the headers, the program and the package files, and its CMake
-#      files name no path of the source or build tree (the prefix can be moved);
+#   2. the installed tree has the headers (together they compile from the installed include
+#      root alone), the program and the package files, and its CMake files name no path of
+#      the source or build tree (the prefix can be moved);
 #   3. samples/link_example, a separate project, configures against the prefix through
 #      find_package(patchlight) alone, builds, and runs;
 #   4. its output holds the evaluated point, the normal and the teapot's patch count, and the
@@ -72,6 +73,18 @@ foreach(_file IN LISTS _cmake_files)
     endif()
   endforeach()
 endforeach()
+# The installed headers compile from the installed include root alone (no header reaches for
+# a file that is not installed, e.g. a generated one or one under samples/). GLM is the only third-party
+# header they may use, and it is on the compiler's default path (Debian's libglm-dev).
+file(GLOB_RECURSE _headers RELATIVE "${_prefix}/include/patchlight" "${_prefix}/include/patchlight/*.h")
+list(SORT _headers)
+set(_all_headers "")
+foreach(_h IN LISTS _headers)
+  string(APPEND _all_headers "#include \"${_h}\"\n")
+endforeach()
+file(WRITE "${_work}/all_headers.cpp" "${_all_headers}")
+run_step("compile every installed header" _out "${CXX_COMPILER}" -std=c++20 -fsyntax-only
+         "-I${_prefix}/include/patchlight" "${_work}/all_headers.cpp")
 # The installed program runs (its libraries are static; the shared ones are the system's).
 run_step("patchlight info" _info "${_prefix}/bin/patchlight" info builtin:teapot)
 
