@@ -8,6 +8,7 @@
 #include "samples/cli_model.h"
 
 #include "surfaces/normal_study.h"
+#include "surfaces/subdivision_surface.h"
 
 #include <unistd.h>
 
@@ -24,6 +25,8 @@ namespace {
 struct StudyArgs {
   ModelArgs model;
   std::vector<int> levels{8, 16, 32, 64};
+  bool levelsGiven = false;  // --levels on the command line (with --refine: run both studies)
+  std::vector<int> refine;   // refinement levels k of the refined-cage study; empty: none
   std::vector<std::string> methods;
   double jitter = 0.0;
   std::uint64_t seed = 1;
@@ -74,20 +77,24 @@ void PrintTable(const StudyResult& result, const std::string& model, const Study
   std::printf("study of %s: jitter %.3g h, seed %llu, %d interior samples per triangle\n",
               model.c_str(), args.jitter, static_cast<unsigned long long>(args.seed),
               args.samplesPerTriangle);
-  std::printf("%6s  %-14s %-16s %9s %12s %12s %12s %12s\n", "level", "method", "site", "count",
+  if (!args.refine.empty())
+    std::printf(
+        "refined:<method> rows: the level-k refined control cage against the limit normals, "
+        "level = 2^k\n");
+  std::printf("%6s  %-22s %-16s %9s %12s %12s %12s %12s\n", "level", "method", "site", "count",
               "max_deg", "rms_deg", "mean_deg", "p99_deg");
   for (const StudyRow& r : result.rows) {
-    std::printf("%6d  %-14s %-16s %9lld %12.4e %12.4e %12.4e %12.4e\n", r.level,
-                std::string(NormalMethodName(r.method)).c_str(),
+    std::printf("%6d  %-22s %-16s %9lld %12.4e %12.4e %12.4e %12.4e\n", r.level,
+                StudyMethodLabel(r.source, r.method).c_str(),
                 std::string(StudySiteName(r.site)).c_str(), static_cast<long long>(r.stats.count),
                 r.stats.maxDeg, r.stats.rmsDeg, r.stats.meanDeg, r.stats.p99Deg);
   }
   std::printf(
       "\nconvergence order p (error ~ N^-p; least-squares slope of log(error) vs log(N), "
       "negated)\n");
-  std::printf("%-14s %-16s %6s %10s %10s\n", "method", "site", "levels", "rms_order", "max_order");
+  std::printf("%-22s %-16s %6s %10s %10s\n", "method", "site", "levels", "rms_order", "max_order");
   for (const ConvergenceOrder& o : result.orders) {
-    std::printf("%-14s %-16s %6d %10s %10s\n", std::string(NormalMethodName(o.method)).c_str(),
+    std::printf("%-22s %-16s %6d %10s %10s\n", StudyMethodLabel(o.source, o.method).c_str(),
                 std::string(StudySiteName(o.site)).c_str(), o.numLevels,
                 FormatOrder(o, o.rmsOrder).c_str(), FormatOrder(o, o.maxOrder).c_str());
   }
@@ -122,13 +129,27 @@ int RunStudy(const StudyArgs& args) {
                 std::to_string(args.jitter));
   if (args.samplesPerTriangle < 0)
     return Fail("--samples: expected a count >= 0, got " + std::to_string(args.samplesPerTriangle));
+  for (int k : args.refine)
+    if (k < 0 || k > kMaxRefineLevel)
+      return Fail("--refine: " + std::to_string(k) + " is out of range, expected 0.." +
+                  std::to_string(kMaxRefineLevel) + " (uniform refinements of the cage)");
 
   std::string error;
   LoadedModel model = LoadModelFromArgs(args.model, &error);
   if (!model.surface) return Fail(error);
 
   StudyResult result;
-  if (!RunNormalStudy(*model.surface, options, &result, &error)) return Fail(error);
+  // The limit-tessellation study runs unless --refine alone was given.
+  const bool limitStudy = args.refine.empty() || args.levelsGiven;
+  if (limitStudy && !RunNormalStudy(*model.surface, options, &result, &error)) return Fail(error);
+  if (!args.refine.empty()) {
+    auto subdiv = std::dynamic_pointer_cast<const SubdivisionSurface>(model.surface);
+    if (!subdiv)
+      return Fail("--refine: " + model.source + " is a " + model.kind +
+                  " model, not a subdivision cage (only an OBJ of polygons alone has one)");
+    if (!RunRefinedCageStudy(*subdiv, args.refine, options.methods, &result, &error))
+      return Fail("--refine: " + error);
+  }
 
   if (!args.csvFile.empty() &&
       !WriteFileAtomically(args.csvFile, StudyCsv(result, model.source), &error))
@@ -151,9 +172,21 @@ CommandRunner AddStudyCommand(CLI::App& app) {
       "mesh vertices, boundary and near-degenerate vertices, and interior sample points, with "
       "the convergence order over the levels.");
   AddModelOptions(cmd, &args->model, /*modelRequired=*/true);
-  cmd->add_option("--levels", args->levels, "Grid cells per patch edge, e.g. 8,16,32,64")
-      ->delimiter(',')
-      ->capture_default_str();
+  CLI::Option* levels =
+      cmd->add_option("--levels", args->levels, "Grid cells per patch edge, e.g. 8,16,32,64")
+          ->delimiter(',')
+          ->capture_default_str();
+  cmd->add_option("--refine", args->refine,
+                  "Subdivision cages only: also (or, without --levels, only) study the control "
+                  "cage refined uniformly K times, e.g. 1,2,3,4 (0.." +
+                      std::to_string(kMaxRefineLevel) + ", at most " +
+                      std::to_string(kMaxRefinedFaces) +
+                      " refined faces): each vertex's normal by every method against the "
+                      "exact limit normal at its limit point. Rows have method "
+                      "'refined:<method>', level 2^K (cells per base-face edge, so orders read "
+                      "as for --levels), and sites vertex (regular), extraordinary, boundary "
+                      "(boundary, hole, crease or corner)")
+      ->delimiter(',');
   cmd->add_option("--methods", args->methods,
                   "Comma-separated methods: face, uniform, area, angle, max, inv-edge, "
                   "sqrt-inv-edge (default: all)")
@@ -169,7 +202,10 @@ CommandRunner AddStudyCommand(CLI::App& app) {
                   "Write model,level,method,site,count,max_deg,rms_deg,mean_deg,p99_deg");
   cmd->add_option("--json", args->jsonFile, "Write the rows and convergence orders as JSON");
   cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on standard output");
-  return [args] { return RunStudy(*args); };
+  return [args, levels] {
+    args->levelsGiven = levels->count() > 0;
+    return RunStudy(*args);
+  };
 }
 
 }  // namespace patchlight

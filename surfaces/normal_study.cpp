@@ -16,10 +16,13 @@
 namespace patchlight {
 namespace {
 
-constexpr std::array<StudySite, 4> kAllSites = {StudySite::Vertex, StudySite::InteriorSample,
-                                                StudySite::Boundary, StudySite::NearDegenerate};
-constexpr std::array<std::string_view, 4> kSiteNames = {"vertex", "interior-sample", "boundary",
-                                                        "near-degenerate"};
+constexpr std::array<StudySite, 5> kAllSites = {StudySite::Vertex, StudySite::InteriorSample,
+                                                StudySite::Boundary, StudySite::NearDegenerate,
+                                                StudySite::Extraordinary};
+constexpr std::array<std::string_view, 5> kSiteNames = {"vertex", "interior-sample", "boundary",
+                                                        "near-degenerate", "extraordinary"};
+constexpr std::array<StudySource, 2> kAllSources = {StudySource::LimitTessellation,
+                                                    StudySource::RefinedCage};
 
 // One interior sample point: its triangle, barycentric weights and exact normal.
 struct InteriorSample {
@@ -113,6 +116,11 @@ std::string_view StudySiteName(StudySite site) {
   return kSiteNames[static_cast<int>(site)];
 }
 
+std::string StudyMethodLabel(StudySource source, NormalMethod method) {
+  const std::string name(NormalMethodName(method));
+  return source == StudySource::RefinedCage ? "refined:" + name : name;
+}
+
 double AngleDegrees(const glm::dvec3& a, const glm::dvec3& b) {
   if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0)) return 180.0;
   const double angle = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
@@ -168,7 +176,7 @@ std::vector<StudyRow> StudyMesh(const PatchSet& surface, NormalMesh& mesh,
   const std::vector<InteriorSample> interior =
       MakeInteriorSamples(surface, mesh, site, samplesPerTriangle, seed);
   std::vector<StudyRow> rows;
-  std::array<std::vector<double>, 4> errors;
+  std::array<std::vector<double>, kAllSites.size()> errors;
   for (NormalMethod method : methods) {
     ComputeMeshNormals(mesh, method);
     for (auto& e : errors) e.clear();
@@ -218,28 +226,31 @@ std::optional<double> LogLogSlope(std::span<const double> levels, std::span<cons
 
 std::vector<ConvergenceOrder> ConvergenceOrders(std::span<const StudyRow> rows) {
   std::vector<ConvergenceOrder> orders;
-  for (NormalMethod method : AllNormalMethods()) {
-    for (StudySite st : kAllSites) {
-      std::vector<double> levels, rms, max;
-      bool exact = true;
-      for (const StudyRow& r : rows) {
-        if (r.method != method || r.site != st) continue;
-        levels.push_back(r.level);
-        rms.push_back(r.stats.rmsDeg);
-        max.push_back(r.stats.maxDeg);
-        exact = exact && r.stats.maxDeg <= kExactDegrees;
+  for (StudySource source : kAllSources) {
+    for (NormalMethod method : AllNormalMethods()) {
+      for (StudySite st : kAllSites) {
+        std::vector<double> levels, rms, max;
+        bool exact = true;
+        for (const StudyRow& r : rows) {
+          if (r.source != source || r.method != method || r.site != st) continue;
+          levels.push_back(r.level);
+          rms.push_back(r.stats.rmsDeg);
+          max.push_back(r.stats.maxDeg);
+          exact = exact && r.stats.maxDeg <= kExactDegrees;
+        }
+        if (levels.empty()) continue;
+        ConvergenceOrder o;
+        o.method = method;
+        o.site = st;
+        o.source = source;
+        o.numLevels = int(levels.size());
+        o.exact = exact;
+        if (!exact) {
+          if (auto s = LogLogSlope(levels, rms)) o.rmsOrder = -*s;
+          if (auto s = LogLogSlope(levels, max)) o.maxOrder = -*s;
+        }
+        orders.push_back(o);
       }
-      if (levels.empty()) continue;
-      ConvergenceOrder o;
-      o.method = method;
-      o.site = st;
-      o.numLevels = int(levels.size());
-      o.exact = exact;
-      if (!exact) {
-        if (auto s = LogLogSlope(levels, rms)) o.rmsOrder = -*s;
-        if (auto s = LogLogSlope(levels, max)) o.maxOrder = -*s;
-      }
-      orders.push_back(o);
     }
   }
   return orders;
@@ -265,12 +276,90 @@ bool RunNormalStudy(const PatchSet& surface, const StudyOptions& options, StudyR
   return true;
 }
 
+std::vector<StudyRow> StudyRefinedCage(const RefinedCage& cage,
+                                       std::span<const NormalMethod> methods) {
+  // Site of each vertex; nullopt where the limit has no normal.
+  std::vector<std::optional<StudySite>> site(cage.NumVertices());
+  for (int v = 0; v < cage.NumVertices(); ++v) {
+    switch (cage.vertexClasses[v]) {
+      case CageVertexClass::Regular:
+        site[v] = StudySite::Vertex;
+        break;
+      case CageVertexClass::Extraordinary:
+        site[v] = StudySite::Extraordinary;
+        break;
+      case CageVertexClass::Boundary:
+      case CageVertexClass::Sharp:
+        site[v] = StudySite::Boundary;
+        break;
+      case CageVertexClass::NoLimit:
+        break;
+    }
+  }
+  // A vertex in no triangle (only in hole faces) has no estimate either.
+  std::vector<bool> used(cage.NumVertices(), false);
+  for (const auto& tri : cage.triangles)
+    for (std::uint32_t v : tri) used[v] = true;
+  for (int v = 0; v < cage.NumVertices(); ++v)
+    if (!used[v]) site[v].reset();
+
+  const int level = RefinedCageStudyLevel(cage.refineLevel);
+  std::vector<StudyRow> rows;
+  std::array<std::vector<double>, kAllSites.size()> errors;
+  for (NormalMethod method : methods) {
+    for (auto& e : errors) e.clear();
+    if (method == NormalMethod::Face) {
+      // Flat shading at a vertex: every corner's face normal against the vertex's limit one.
+      for (const auto& tri : cage.triangles) {
+        const glm::dvec3 n =
+            TriangleNormal(cage.positions[tri[0]], cage.positions[tri[1]], cage.positions[tri[2]]);
+        if (n == glm::dvec3(0.0)) continue;  // zero area: no face normal (as NormalMesh drops it)
+        for (std::uint32_t v : tri)
+          if (site[v])
+            errors[static_cast<int>(*site[v])].push_back(AngleDegrees(n, cage.limitNormals[v]));
+      }
+    } else {
+      const std::vector<glm::dvec3> normals =
+          ComputeVertexNormals(cage.positions, cage.triangles, method);
+      for (int v = 0; v < cage.NumVertices(); ++v)
+        if (site[v])
+          errors[static_cast<int>(*site[v])].push_back(
+              AngleDegrees(normals[v], cage.limitNormals[v]));
+    }
+    for (StudySite st : kAllSites) {
+      auto& e = errors[static_cast<int>(st)];
+      if (e.empty()) continue;
+      rows.push_back({level, method, st, SummarizeErrors(e), StudySource::RefinedCage});
+    }
+  }
+  return rows;
+}
+
+bool RunRefinedCageStudy(const SubdivisionSurface& surface, std::span<const int> refineLevels,
+                         std::span<const NormalMethod> methods, StudyResult* result,
+                         std::string* error) {
+  if (refineLevels.empty()) {
+    *error = "no refinement levels given: expected at least one k, e.g. --refine 1,2,3";
+    return false;
+  }
+  std::vector<StudyRow> rows;
+  for (int k : refineLevels) {
+    RefinedCage cage;
+    if (!RefineCage(surface, k, &cage, error)) return false;
+    std::vector<StudyRow> more = StudyRefinedCage(cage, methods);
+    rows.insert(rows.end(), more.begin(), more.end());
+  }
+  result->rows.insert(result->rows.end(), rows.begin(), rows.end());
+  result->orders = ConvergenceOrders(result->rows);
+  return true;
+}
+
 std::string StudyCsv(const StudyResult& result, std::string_view model) {
   std::string csv = "model,level,method,site,count,max_deg,rms_deg,mean_deg,p99_deg\n";
   const std::string name = CsvField(model);
   for (const StudyRow& r : result.rows) {
-    csv += name + "," + std::to_string(r.level) + "," + std::string(NormalMethodName(r.method)) +
-           "," + std::string(StudySiteName(r.site)) + "," + std::to_string(r.stats.count) + "," +
+    csv += name + "," + std::to_string(r.level) + "," + StudyMethodLabel(r.source, r.method) + "," +
+           std::string(StudySiteName(r.site)) + "," + std::to_string(r.stats.count) + "," +
            Number(r.stats.maxDeg) + "," + Number(r.stats.rmsDeg) + "," + Number(r.stats.meanDeg) +
            "," + Number(r.stats.p99Deg) + "\n";
   }
@@ -288,7 +377,7 @@ std::string StudyJson(const StudyResult& result, std::string_view model,
   for (size_t k = 0; k < result.rows.size(); ++k) {
     const StudyRow& r = result.rows[k];
     json += std::string(k ? "," : "") + "\n    {\"level\": " + std::to_string(r.level) +
-            ", \"method\": " + JsonString(NormalMethodName(r.method)) +
+            ", \"method\": " + JsonString(StudyMethodLabel(r.source, r.method)) +
             ", \"site\": " + JsonString(StudySiteName(r.site)) +
             ", \"count\": " + std::to_string(r.stats.count) +
             ", \"max_deg\": " + Number(r.stats.maxDeg) +
@@ -300,7 +389,7 @@ std::string StudyJson(const StudyResult& result, std::string_view model,
   for (size_t k = 0; k < result.orders.size(); ++k) {
     const ConvergenceOrder& o = result.orders[k];
     json += std::string(k ? "," : "") +
-            "\n    {\"method\": " + JsonString(NormalMethodName(o.method)) +
+            "\n    {\"method\": " + JsonString(StudyMethodLabel(o.source, o.method)) +
             ", \"site\": " + JsonString(StudySiteName(o.site)) +
             ", \"levels\": " + std::to_string(o.numLevels) +
             ", \"exact\": " + (o.exact ? "true" : "false") +

@@ -16,10 +16,20 @@
 //  - Convergence order per method and site: p = −slope of the least-squares line through
 //    (log N, log error), so error ∝ N^−p; given for the RMS and the maximum. Where every level's
 //    maximum is at most kExactDegrees the method is exact there and no order is given.
+//  - Refined control cages of subdivision models (source RefinedCage, RunRefinedCageStudy):
+//    the level-k control mesh (RefineCage: k uniform refinements by Far) gets vertex normals by
+//    each method from its triangles (quads cut from corner 0 to corner 2), compared with the
+//    exact limit normal at each vertex's own limit point (Far's limit tangent masks). Its rows
+//    carry level = 2^k (cells per base-face edge, so slopes read as for patch grids) and the
+//    method label "refined:<method>"; sites `vertex` (regular interior), `extraordinary`
+//    (interior, irregular valence) and `boundary` (cage boundary, next to a hole, or on a
+//    crease/corner, where the limit normal is one-sided). `face` compares each triangle
+//    corner's face normal with the vertex's limit normal. No interior samples.
 //  - Sites with no points at a level produce no row. Never NaN in any output.
 #pragma once
 
 #include "surfaces/mesh_normals.h"
+#include "surfaces/subdivision_surface.h"
 #include "surfaces/surface.h"
 
 #include <glm/vec3.hpp>
@@ -37,12 +47,22 @@ namespace patchlight {
 /// ≈ 1e-14°, so 1e-9° leaves five orders of margin while no real discretization is that good.
 inline constexpr double kExactDegrees = 1e-9;
 
-enum class StudySite { Vertex, InteriorSample, Boundary, NearDegenerate };
+enum class StudySite { Vertex, InteriorSample, Boundary, NearDegenerate, Extraordinary };
 
 /// All sites, in the order above.
 std::span<const StudySite> AllStudySites();
-/// "vertex", "interior-sample", "boundary", "near-degenerate".
+/// "vertex", "interior-sample", "boundary", "near-degenerate", "extraordinary".
 std::string_view StudySiteName(StudySite site);
+
+/// What the mesh normals were computed on.
+enum class StudySource {
+  LimitTessellation,  ///< a grid of N×N cells per patch on the limit/patch surface
+  RefinedCage,        ///< the level-k refined control cage of a subdivision model
+};
+
+/// The method column of a row: the method's name for LimitTessellation, "refined:<name>" for
+/// RefinedCage, so the two kinds of rows cannot be confused in a CSV.
+std::string StudyMethodLabel(StudySource source, NormalMethod method);
 
 /// atan2(|a×b|, a·b) in degrees; 180 when either vector is zero.
 double AngleDegrees(const glm::dvec3& a, const glm::dvec3& b);
@@ -73,12 +93,14 @@ struct StudyRow {
   NormalMethod method = NormalMethod::Area;
   StudySite site = StudySite::Vertex;
   ErrorStats stats;
+  StudySource source = StudySource::LimitTessellation;
 };
 
 /// Convergence of one (method, site) over the levels.
 struct ConvergenceOrder {
   NormalMethod method = NormalMethod::Area;
   StudySite site = StudySite::Vertex;
+  StudySource source = StudySource::LimitTessellation;
   int numLevels = 0;               ///< levels that had points at this site
   bool exact = false;              ///< every level's max ≤ kExactDegrees: no order
   std::optional<double> rmsOrder;  ///< −slope of log(rms) against log(N); needs 2 levels
@@ -87,7 +109,7 @@ struct ConvergenceOrder {
 
 struct StudyResult {
   std::vector<StudyRow> rows;            ///< by level, then method, then site
-  std::vector<ConvergenceOrder> orders;  ///< by method, then site
+  std::vector<ConvergenceOrder> orders;  ///< by source, then method, then site
 };
 
 /// The class of each mesh vertex (nullopt: no exact normal, skipped).
@@ -103,12 +125,29 @@ std::vector<StudyRow> StudyMesh(const PatchSet& surface, NormalMesh& mesh,
 /// or a non-positive value.
 std::optional<double> LogLogSlope(std::span<const double> levels, std::span<const double> errors);
 
-/// Orders for every (method, site) that appears in `rows`.
+/// Orders for every (source, method, site) that appears in `rows`.
 std::vector<ConvergenceOrder> ConvergenceOrders(std::span<const StudyRow> rows);
 
 /// Runs the whole study; false and a one-line *error for an impossible option.
 bool RunNormalStudy(const PatchSet& surface, const StudyOptions& options, StudyResult* result,
                     std::string* error);
+
+/// The level column of a refined cage's rows: 2^k cells per base-face edge.
+inline int RefinedCageStudyLevel(int refineLevel) {
+  return 1 << refineLevel;
+}
+
+/// The rows (source RefinedCage, level RefinedCageStudyLevel(cage.refineLevel)) of one refined
+/// cage for each of `methods`.
+std::vector<StudyRow> StudyRefinedCage(const RefinedCage& cage,
+                                       std::span<const NormalMethod> methods);
+
+/// Refines `surface` at each of `refineLevels` (RefineCage), appends the rows to result->rows
+/// and recomputes result->orders over all rows; false and a one-line *error (RefineCage's) on
+/// a bad level, with *result untouched.
+bool RunRefinedCageStudy(const SubdivisionSurface& surface, std::span<const int> refineLevels,
+                         std::span<const NormalMethod> methods, StudyResult* result,
+                         std::string* error);
 
 /// The table as CSV: model,level,method,site,count,max_deg,rms_deg,mean_deg,p99_deg
 /// (17 significant digits, so the values survive the round trip).
@@ -116,7 +155,7 @@ std::string StudyCsv(const StudyResult& result, std::string_view model);
 
 /// The study as JSON: {"model", "jitter", "seed", "samples_per_triangle", "rows": [objects
 /// with the CSV's columns], "orders": [{"method", "site", "levels", "exact", "rms_order",
-/// "max_order"}]} — an order that does not exist is null.
+/// "max_order"}]} — an order that does not exist is null; "method" is StudyMethodLabel's.
 std::string StudyJson(const StudyResult& result, std::string_view model,
                       const StudyOptions& options);
 

@@ -5,6 +5,7 @@
 #include <opensubdiv/bfr/limits.h>
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
 #include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 #include <opensubdiv/sdc/options.h>
@@ -62,6 +63,41 @@ Sdc::Options ToSdcOptions(const ObjCage& cage) {
   return o;
 }
 
+// The base cage → a Far::TopologyRefiner (unrefined); null if OpenSubdiv rejects the topology.
+// Crease and corner weights are float in Far.
+std::unique_ptr<Far::TopologyRefiner> CreateRefiner(const ObjCage& cage, SubdivisionScheme scheme) {
+  std::vector<Far::Index> creasePairs;
+  std::vector<float> creaseWeights;
+  for (const CageCrease& c : cage.creases) {
+    creasePairs.push_back(c.v0);
+    creasePairs.push_back(c.v1);
+    creaseWeights.push_back(static_cast<float>(c.sharpness));
+  }
+  std::vector<Far::Index> cornerVertices;
+  std::vector<float> cornerWeights;
+  for (const CageCorner& c : cage.corners) {
+    cornerVertices.push_back(c.vertex);
+    cornerWeights.push_back(static_cast<float>(c.sharpness));
+  }
+  Far::TopologyDescriptor desc;
+  desc.numVertices = cage.NumVertices();
+  desc.numFaces = cage.NumFaces();
+  desc.numVertsPerFace = cage.faceSizes.data();
+  desc.vertIndicesPerFace = cage.faceIndices.data();
+  desc.numCreases = static_cast<int>(cage.creases.size());
+  desc.creaseVertexIndexPairs = creasePairs.data();
+  desc.creaseWeights = creaseWeights.data();
+  desc.numCorners = static_cast<int>(cage.corners.size());
+  desc.cornerVertexIndices = cornerVertices.data();
+  desc.cornerWeights = cornerWeights.data();
+  desc.numHoles = static_cast<int>(cage.holes.size());
+  desc.holeIndices = cage.holes.data();
+
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  return std::unique_ptr<Far::TopologyRefiner>(
+      Factory::Create(desc, Factory::Options(ToSdc(scheme), ToSdcOptions(cage))));
+}
+
 // Clamps (u,v) into a patch domain. NaN goes to 0 so nothing undefined reaches Bfr.
 glm::dvec2 ClampToDomain(glm::dvec2 uv, PatchDomain domain) {
   for (int k = 0; k < 2; ++k) uv[k] = std::isnan(uv[k]) ? 0.0 : std::clamp(uv[k], 0.0, 1.0);
@@ -109,6 +145,7 @@ struct FaceRecord {
 
 struct SubdivisionSurface::Impl {
   SubdivisionOptions options;
+  ObjCage cage;  // kept for RefineCage (Far's refiner is rebuilt from it on demand)
   std::vector<FaceRecord> faces;
   std::vector<double> patchPoints;  // xyz of every face's patch points, concatenated
   std::vector<SubdivisionPatchFace> patchFaces;
@@ -258,41 +295,12 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   for (int h : cage.holes)
     if (h < 0 || h >= cage.NumFaces()) return fail("hole face out of range");
 
-  // Base mesh → Far::TopologyDescriptor (crease and corner weights are float in Far).
-  std::vector<Far::Index> creasePairs;
-  std::vector<float> creaseWeights;
-  for (const CageCrease& c : cage.creases) {
-    creasePairs.push_back(c.v0);
-    creasePairs.push_back(c.v1);
-    creaseWeights.push_back(static_cast<float>(c.sharpness));
-  }
-  std::vector<Far::Index> cornerVertices;
-  std::vector<float> cornerWeights;
-  for (const CageCorner& c : cage.corners) {
-    cornerVertices.push_back(c.vertex);
-    cornerWeights.push_back(static_cast<float>(c.sharpness));
-  }
-  Far::TopologyDescriptor desc;
-  desc.numVertices = cage.NumVertices();
-  desc.numFaces = cage.NumFaces();
-  desc.numVertsPerFace = cage.faceSizes.data();
-  desc.vertIndicesPerFace = cage.faceIndices.data();
-  desc.numCreases = static_cast<int>(cage.creases.size());
-  desc.creaseVertexIndexPairs = creasePairs.data();
-  desc.creaseWeights = creaseWeights.data();
-  desc.numCorners = static_cast<int>(cage.corners.size());
-  desc.cornerVertexIndices = cornerVertices.data();
-  desc.cornerWeights = cornerWeights.data();
-  desc.numHoles = static_cast<int>(cage.holes.size());
-  desc.holeIndices = cage.holes.data();
-
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  std::unique_ptr<Far::TopologyRefiner> refiner(
-      Factory::Create(desc, Factory::Options(ToSdc(options.scheme), ToSdcOptions(cage))));
+  std::unique_ptr<Far::TopologyRefiner> refiner = CreateRefiner(cage, options.scheme);
   if (!refiner) return fail("OpenSubdiv rejected the mesh topology");
 
   auto impl = std::make_unique<Impl>();
   impl->options = options;
+  impl->cage = cage;
   impl->domain =
       options.scheme == SubdivisionScheme::Loop ? PatchDomain::Triangle : PatchDomain::Quad;
 
@@ -476,6 +484,146 @@ const SubdivisionInfo& SubdivisionSurface::Info() const {
 }
 const SubdivisionOptions& SubdivisionSurface::Options() const {
   return impl_->options;
+}
+const ObjCage& SubdivisionSurface::Cage() const {
+  return impl_->cage;
+}
+
+namespace {
+
+// A point in the form Far::PrimvarRefiner interpolates (Clear + AddWithWeight).
+struct FarPoint {
+  double xyz[3];
+  void Clear(void* = nullptr) { xyz[0] = xyz[1] = xyz[2] = 0.0; }
+  void AddWithWeight(const FarPoint& src, double weight) {
+    for (int k = 0; k < 3; ++k) xyz[k] += weight * src.xyz[k];
+  }
+  glm::dvec3 Vec() const { return glm::dvec3(xyz[0], xyz[1], xyz[2]); }
+};
+
+}  // namespace
+
+bool RefineCage(const SubdivisionSurface& surface, int levels, RefinedCage* out,
+                std::string* error) {
+  const ObjCage& cage = surface.Cage();
+  const SubdivisionScheme scheme = surface.Options().scheme;
+  const std::string name = cage.name.empty() ? std::string("<cage>") : cage.name;
+  auto fail = [&](const std::string& what) {
+    *error = name + ": " + what;
+    return false;
+  };
+  if (levels < 0 || levels > kMaxRefineLevel)
+    return fail("refinement level " + std::to_string(levels) + " is out of range, expected 0.." +
+                std::to_string(kMaxRefineLevel));
+  if (scheme == SubdivisionScheme::Bilinear)
+    return fail(
+        "the refined-cage study needs a smooth scheme (catmark or loop): the bilinear limit "
+        "surface is the cage's own facets, with no normal at a vertex");
+  const bool allQuads =
+      std::all_of(cage.faceSizes.begin(), cage.faceSizes.end(), [](int n) { return n == 4; });
+  if (scheme == SubdivisionScheme::Catmark && levels == 0 && !allQuads)
+    return fail(
+        "refinement level 0 of a Catmull-Clark cage with non-quad faces has no exact limit "
+        "(Far's limit masks assume quads); refine at least once");
+
+  // Face count of level k, before refining: Catmull-Clark turns an N-gon into N quads, then
+  // every level multiplies by 4; Loop multiplies by 4 from the start.
+  const auto baseFaces = static_cast<std::int64_t>(cage.NumFaces());
+  std::int64_t faces = scheme == SubdivisionScheme::Catmark && levels > 0
+                           ? static_cast<std::int64_t>(cage.faceIndices.size())
+                           : baseFaces;
+  for (int k = scheme == SubdivisionScheme::Catmark ? 1 : 0; k < levels; ++k) faces *= 4;
+  if (faces > kMaxRefinedFaces)
+    return fail("refinement level " + std::to_string(levels) + " would make " +
+                std::to_string(faces) + " faces, above the limit of " +
+                std::to_string(kMaxRefinedFaces) + " (faces x4 per level)");
+
+  std::unique_ptr<Far::TopologyRefiner> refiner = CreateRefiner(cage, scheme);
+  if (!refiner) return fail("OpenSubdiv rejected the mesh topology");
+  if (levels > 0) {
+    // Full topology in the last level: Limit needs every vertex's edges and faces.
+    Far::TopologyRefiner::UniformOptions uniform(levels);
+    uniform.fullTopologyInLastLevel = true;
+    refiner->RefineUniform(uniform);
+  }
+
+  // Positions level by level (Far's tutorial 1 layout: all levels in one buffer).
+  std::vector<FarPoint> points(static_cast<std::size_t>(refiner->GetNumVerticesTotal()));
+  for (int v = 0; v < cage.NumVertices(); ++v)
+    points[v] = {{cage.positions[v].x, cage.positions[v].y, cage.positions[v].z}};
+  Far::PrimvarRefinerReal<double> primvar(*refiner);
+  FarPoint* src = points.data();
+  for (int level = 1; level <= levels; ++level) {
+    FarPoint* dst = src + refiner->GetLevel(level - 1).GetNumVertices();
+    primvar.Interpolate(level, src, dst);
+    src = dst;
+  }
+
+  const Far::TopologyLevel& last = refiner->GetLevel(levels);
+  const int numVertices = last.GetNumVertices();
+  RefinedCage cageOut;
+  cageOut.refineLevel = levels;
+  cageOut.positions.resize(numVertices);
+  for (int v = 0; v < numVertices; ++v) cageOut.positions[v] = src[v].Vec();
+
+  // Exact limit point and tangents of every vertex: Far's closed-form limit masks.
+  std::vector<FarPoint> limit(numVertices), tan1(numVertices), tan2(numVertices);
+  primvar.Limit(src, limit, tan1, tan2);
+  cageOut.limitPositions.resize(numVertices);
+  cageOut.limitNormals.assign(numVertices, glm::dvec3(0.0));
+  cageOut.vertexClasses.assign(numVertices, CageVertexClass::Regular);
+
+  // Faces and their triangles (holes have none).
+  for (int f = 0; f < last.GetNumFaces(); ++f) {
+    const Far::ConstIndexArray fv = last.GetFaceVertices(f);
+    const bool hole = last.IsFaceHole(f);
+    cageOut.faceSizes.push_back(fv.size());
+    cageOut.faceHoles.push_back(hole);
+    for (int k = 0; k < fv.size(); ++k) cageOut.faceIndices.push_back(fv[k]);
+    if (hole) continue;
+    for (int k = 1; k + 1 < fv.size(); ++k)
+      cageOut.triangles.push_back({static_cast<std::uint32_t>(fv[0]),
+                                   static_cast<std::uint32_t>(fv[k]),
+                                   static_cast<std::uint32_t>(fv[k + 1])});
+  }
+
+  // Vertex classes. The limit at a vertex depends on the sharpness of the vertex and of its
+  // incident edges only, so those decide Sharp.
+  const bool noBoundaryLimit = cage.boundary == BoundaryInterpolation::None;
+  for (int v = 0; v < numVertices; ++v) {
+    const Far::ConstIndexArray vf = last.GetVertexFaces(v);
+    int holes = 0;
+    for (int k = 0; k < vf.size(); ++k) holes += last.IsFaceHole(vf[k]) ? 1 : 0;
+    bool sharp = last.GetVertexSharpness(v) > 0.0f;
+    const Far::ConstIndexArray ve = last.GetVertexEdges(v);
+    for (int k = 0; k < ve.size(); ++k)
+      sharp = sharp || (last.GetEdgeSharpness(ve[k]) > 0.0f && !last.IsEdgeBoundary(ve[k]));
+    CageVertexClass& c = cageOut.vertexClasses[v];
+    const bool boundary = last.IsVertexBoundary(v) || holes > 0;
+    if (vf.empty() || holes == vf.size() || (boundary && noBoundaryLimit))
+      c = CageVertexClass::NoLimit;
+    else if (boundary)
+      c = CageVertexClass::Boundary;
+    else if (sharp)
+      c = CageVertexClass::Sharp;
+    else if (!last.IsVertexValenceRegular(v))
+      c = CageVertexClass::Extraordinary;
+    else
+      c = CageVertexClass::Regular;
+
+    // Limit normal = normalize(Tan1 × Tan2); Far orders the tangents so that this agrees with
+    // the faces' counter-clockwise orientation (checked against Bfr's dPdu × dPdv in
+    // tests/refined_cage_study_test.cpp).
+    cageOut.limitPositions[v] = limit[v].Vec();
+    const glm::dvec3 n = glm::cross(tan1[v].Vec(), tan2[v].Vec());
+    const double length = glm::length(n);
+    if (c != CageVertexClass::NoLimit && length > 0.0 && std::isfinite(length))
+      cageOut.limitNormals[v] = n / length;
+    else
+      c = CageVertexClass::NoLimit;
+  }
+  *out = std::move(cageOut);
+  return true;
 }
 
 }  // namespace patchlight

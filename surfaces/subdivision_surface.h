@@ -43,8 +43,11 @@
 #include "surfaces/surface.h"
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -134,11 +137,63 @@ class SubdivisionSurface final : public PatchSet {
 
   const SubdivisionInfo& Info() const;
   const SubdivisionOptions& Options() const;
+  /// The base cage the surface was built from.
+  const ObjCage& Cage() const;
 
  private:
   struct Impl;
   explicit SubdivisionSurface(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// What a vertex of a refined cage is, for the refined-cage normal study.
+enum class CageVertexClass : std::uint8_t {
+  Regular,        ///< interior, smooth, regular valence (4 quads, 6 triangles)
+  Extraordinary,  ///< interior, smooth, any other valence
+  Boundary,       ///< on the cage's boundary or next to a hole face
+  Sharp,          ///< interior, on a crease or corner (an incident edge or itself sharp > 0)
+  NoLimit,        ///< no limit surface here: every incident face a hole, or a boundary under
+                  ///< interpolateboundary 0
+};
+
+/// The level-k control mesh of a subdivision surface and the exact limit of each of its
+/// vertices. Face i has faceSizes[i] vertices, faceIndices from the sum of the sizes before it.
+struct RefinedCage {
+  int refineLevel = 0;  ///< k: uniform refinements of the base cage
+  std::vector<glm::dvec3> positions;
+  std::vector<int> faceSizes;    ///< 4 (Catmull-Clark), 3 (Loop); the base polygons at k = 0
+  std::vector<int> faceIndices;  ///< counter-clockwise, like the cage
+  std::vector<bool> faceHoles;   ///< a child of a hole face (no surface, no triangles)
+  /// The non-hole faces as counter-clockwise triangles: a quad (v0,v1,v2,v3) becomes (v0,v1,v2)
+  /// and (v0,v2,v3). Far orders every child quad like its parent's (u,v), so within a base
+  /// quad every cell is cut along the same (u,v) diagonal, (0,0)→(1,1), as NormalMesh cuts its
+  /// grid cells. An N-gon (k = 0 only) is fanned from corner 0.
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  /// Far::PrimvarRefiner::Limit: the exact limit point of each vertex, and the unit limit
+  /// normal normalize(dPdu × dPdv) from Far's limit tangent masks ((0,0,0) with NoLimit or
+  /// where the tangents are parallel).
+  std::vector<glm::dvec3> limitPositions;
+  std::vector<glm::dvec3> limitNormals;
+  std::vector<CageVertexClass> vertexClasses;
+
+  int NumVertices() const { return static_cast<int>(positions.size()); }
+  int NumFaces() const { return static_cast<int>(faceSizes.size()); }
+};
+
+/// Largest refinement level RefineCage accepts (Far takes up to 15; memory runs out first).
+inline constexpr int kMaxRefineLevel = 10;
+/// Largest face count of a refined cage (quads ×4 per level): ~4M faces keeps a refinement,
+/// its Far topology and its limit data under ~1.5 GB.
+inline constexpr std::int64_t kMaxRefinedFaces = std::int64_t{1} << 22;
+
+/// Refines the surface's base cage uniformly `levels` times (Far::TopologyRefiner::RefineUniform
+/// with the same scheme, tags and options as the surface, positions by
+/// Far::PrimvarRefiner::Interpolate) and takes the exact limit position and tangents of every
+/// level-k vertex (PrimvarRefiner::Limit). False and a one-line *error, naming the cage, for a
+/// level outside 0..kMaxRefineLevel, a refined cage above kMaxRefinedFaces faces, the bilinear
+/// scheme (its limit surface is the cage's own facets: no normal at a vertex), or level 0 of a
+/// Catmull-Clark cage with non-quad faces (Far's limit masks assume quads).
+bool RefineCage(const SubdivisionSurface& surface, int levels, RefinedCage* out,
+                std::string* error);
 
 }  // namespace patchlight

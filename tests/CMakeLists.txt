@@ -45,6 +45,7 @@ target_sources(unit_tests PRIVATE
 target_sources(unit_tests PRIVATE
   mesh_normals_test.cpp
   normal_study_test.cpp
+  refined_cage_study_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE nlohmann_json::nlohmann_json)
 # The subdivision tests hold Bfr against Far (uniform refinement, limit masks) directly.
