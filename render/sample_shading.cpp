@@ -201,6 +201,7 @@ bool MakeShadingSetup(const Scene& scene, const Camera& camera, const RenderOpti
   ShadingSetup& s = *out;
   s = ShadingSetup{};
   s.mode = options.mode;
+  s.shade = options.shade;
   s.scene = &scene;
   s.camera = &camera;
   for (const Light& l : lights) s.lights.push_back(PrepareLight(l));
@@ -286,6 +287,12 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
   const bool needsGeometry = mode == RenderMode::Phong || mode == RenderMode::Normals ||
                              mode == RenderMode::PhongMesh || mode == RenderMode::Facet ||
                              mode == RenderMode::Error;
+  // Per-pixel shading only where the shading is smooth inside a patch: the exact-normal modes.
+  // The mesh modes keep per-sample shading (facet and mesh edges fall inside pixels, and the
+  // error map is a measurement).
+  const bool perPixel = setup.shade == ShadeFrequency::PerPixel &&
+                        (mode == RenderMode::Phong || mode == RenderMode::Normals);
+  const int spp = samples.region.SamplesPerPixel();
 
   for (size_t p = 0; p < numPatches; ++p) {
     const uint32_t b = sc.start[p], e = sc.start[p + 1];
@@ -336,17 +343,33 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
       continue;
     }
 
-    // One batched evaluation per patch.
-    sc.uv.resize(count);
-    sc.eval.resize(count);
-    for (uint32_t i = 0; i < count; ++i) {
-      const uint32_t k = sc.order[b + i];
-      sc.uv[i] = glm::dvec2(samples.u[k], samples.v[k]);
+    // The shading points: one per sample, or one per pixel (the mean (u,v) of this patch's
+    // samples there; `order` is sorted by k, so a pixel's samples are consecutive). Shading
+    // point i colours the samples order[runStart[i] .. runStart[i+1]).
+    sc.uv.clear();
+    sc.runStart.clear();
+    for (uint32_t i = b; i < e;) {
+      const uint32_t pixel = sc.order[i] / uint32_t(spp);
+      uint32_t j = i;
+      glm::dvec2 sum(0.0);
+      do {
+        const uint32_t k = sc.order[j];
+        sum += glm::dvec2(samples.u[k], samples.v[k]);
+        ++j;
+      } while (perPixel && j < e && sc.order[j] / uint32_t(spp) == pixel);
+      sc.runStart.push_back(i - b);
+      sc.uv.push_back(sum / double(j - i));
+      i = j;
     }
+    sc.runStart.push_back(count);
+    const size_t points = sc.uv.size();
+
+    // One batched evaluation per patch.
+    sc.eval.resize(points);
     obj.surface->Evaluate(dp.patch, sc.uv, sc.eval);
     const glm::dmat3& nm = setup.normalFromObject[dp.object];
-    for (uint32_t i = 0; i < count; ++i) {
-      const uint32_t k = sc.order[b + i];
+    for (size_t i = 0; i < points; ++i) {
+      const uint32_t k = sc.order[b + sc.runStart[i]];
       const SurfaceSample& s = sc.eval[i];
       const glm::dvec3 P = glm::dvec3(obj.worldFromObject * glm::dvec4(s.P, 1.0));
       const glm::dvec3 V = camera.ToEye(P);
@@ -380,11 +403,16 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
       const ShadingPoint sp{glm::vec3(P), glm::vec3(N), glm::vec3(V)};
       colour[k] = Sanitize(Shade(sp, mat, setup.lights, scene.ambient));
     }
+    // Every sample of a run takes its shading point's colour.
+    for (size_t i = 0; i < points; ++i) {
+      const glm::vec3 c = colour[sc.order[b + sc.runStart[i]]];
+      for (uint32_t r = sc.runStart[i] + 1; r < sc.runStart[i + 1]; ++r)
+        colour[sc.order[b + r]] = c;
+    }
   }
 
   if (mode == RenderMode::Depth || mode == RenderMode::Error) {
     const SampleRegion& r = samples.region;
-    const int spp = r.SamplesPerPixel();
     for (int py = y0; py < y1; ++py) {
       size_t k = (size_t(py - r.y0) * r.width + size_t(x0 - r.x0)) * spp;
       for (int px = x0; px < x1; ++px) {

@@ -1,8 +1,10 @@
-// patchlight — render: the shading pass. Every visible sample of a tile is shaded at its own
-// (u,v): the tile's samples are grouped by patch (a counting sort), each group is evaluated
-// with one batched PatchSet::Evaluate call, and the exact normal is carried to world space by
-// the inverse transpose of worldFromObject, flipped for SceneObject::flipNormals, and turned
-// toward the viewer (two-sided lighting) before Shade().
+// patchlight — render: the shading pass. The tile's visible samples are grouped by patch (a
+// counting sort); in the exact-normal modes (phong, normals) each pixel's samples of one patch
+// are shaded once, at the mean of their (u,v) — a point on the surface, as multisampling does
+// it — unless RenderOptions::shade asks for every sample at its own (u,v), which the mesh modes
+// always do. Each group is evaluated with one batched PatchSet::Evaluate call, and the exact normal
+// is carried to world space by the inverse transpose of worldFromObject, flipped for
+// SceneObject::flipNormals, and turned toward the viewer (two-sided lighting) before Shade().
 //
 // The mesh modes shade from a NormalMesh of each object (surfaces/mesh_normals.h, level N per
 // patch, one normal method), built once per render: the fine dicing still decides visibility,
@@ -62,6 +64,7 @@ bool LookupMesh(const ShadingMesh& mesh, int patch, glm::dvec2 uv, MeshPoint* ou
 /// Everything the pass reads, prepared once per render; read-only (shared by threads).
 struct ShadingSetup {
   RenderMode mode = RenderMode::Phong;
+  ShadeFrequency shade = ShadeFrequency::PerPixel;
   const Scene* scene = nullptr;
   const Camera* camera = nullptr;
   std::vector<PreparedLight> lights;
@@ -85,6 +88,7 @@ bool ModeShadesMesh(RenderMode mode);
 /// Reusable per-thread buffers (no allocation per sample).
 struct ShadingScratch {
   std::vector<uint32_t> start, cursor, order;
+  std::vector<uint32_t> runStart;  ///< per shading point, its first sample in the patch's run
   std::vector<glm::dvec2> uv;
   std::vector<SurfaceSample> eval;
 };

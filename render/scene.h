@@ -91,7 +91,7 @@ struct RenderOptions {
   double shadingRate = 1.0;         ///< target micropolygon edge length, pixels
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
   int threads = 0;    ///< 0: all cores
-  ShadeFrequency shade = ShadeFrequency::PerSample;
+  ShadeFrequency shade = ShadeFrequency::PerPixel;
   /// The mesh modes (facet, gouraud, phong-mesh, error) shade from a NormalMesh of each object:
   /// meshLevel × meshLevel cells per patch, vertex normals by meshNormals. Visibility still
   /// comes from the fine dicing; only the normal (or Gouraud's colour) comes from the mesh.

@@ -11,8 +11,11 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <vector>
 
 namespace patchlight {
 namespace {
@@ -374,6 +377,8 @@ TEST(RenderTest, PhongMatchesClosedFormOnAnEllipsoid) {
   RenderOptions opt{.width = w, .height = h, .samplesPerPixel = spp, .seed = 3};
   opt.filter = "box";
   opt.filterWidth = 1.0f;
+  // The oracle shades every sample; per-pixel shading is checked against per-sample below.
+  opt.shade = ShadeFrequency::PerSample;
   std::string error;
   const Image img = Render(scene, opt, &error);
   ASSERT_EQ(img.width, w) << error;
@@ -423,6 +428,62 @@ TEST(RenderTest, PhongMatchesClosedFormOnAnEllipsoid) {
   // 1.6 : 1 : 0.7 ellipsoid) is off by tens of degrees, i.e. errors of 0.1 and more.
   EXPECT_LT(maxErr, 6e-3f);
   EXPECT_LT(sumErr / compared, 1e-3);  // measured 4.5e-4 (max 3.0e-3) at seed 3
+}
+
+// Per-channel differences between the default teapot shaded once per pixel and once per
+// sample at `width` × (width·9/16), 16 spp: mean, 99th percentile and maximum over covered
+// pixels. Coverage (alpha) must be identical: only shading changes, visibility does not.
+struct ShadeDifference {
+  double mean = 0.0;
+  float p99 = 0.0f, max = 0.0f;
+};
+ShadeDifference PerPixelVersusPerSample(int width) {
+  std::string error;
+  Scene scene;
+  scene.objects.push_back({BuiltinModel("builtin:teapot", &error)});
+  scene.autoCamera = true;
+  RenderOptions opt{.width = width, .height = width * 9 / 16, .samplesPerPixel = 16};
+  const Image perPixel = Render(scene, opt, &error);
+  opt.shade = ShadeFrequency::PerSample;
+  const Image perSample = Render(scene, opt, &error);
+  EXPECT_EQ(perPixel.width, width) << error;
+  EXPECT_EQ(perSample.width, width) << error;
+  std::vector<float> diffs;
+  for (size_t i = 0; i < perPixel.rgba.size() && i < perSample.rgba.size(); i += 4) {
+    EXPECT_EQ(perPixel.rgba[i + 3], perSample.rgba[i + 3]) << "pixel " << i / 4;
+    if (perPixel.rgba[i + 3] == 0.0f) continue;
+    for (int c = 0; c < 3; ++c)
+      diffs.push_back(std::abs(perPixel.rgba[i + c] - perSample.rgba[i + c]));
+  }
+  ShadeDifference d;
+  if (diffs.empty()) return d;
+  std::sort(diffs.begin(), diffs.end());
+  for (float x : diffs) d.mean += x;
+  d.mean /= double(diffs.size());
+  d.p99 = diffs[diffs.size() * 99 / 100];
+  d.max = diffs.back();
+  std::printf("per-pixel vs per-sample at %d px: mean %.3g, p99 %.3g, max %.3g\n", width, d.mean,
+              d.p99, d.max);
+  return d;
+}
+
+TEST(RenderTest, PerPixelShadingAgreesWithPerSample) {
+  // Shading once per pixel and patch at the mean (u,v) of its samples differs from the mean of
+  // the samples' shading by the shading's variation over the pixel: f(mean) − mean(f) ≈
+  // ½·tr(H·Σ) where it is smooth (Σ the samples' spread, 1/12 px² per axis), so the difference
+  // must vanish as pixels shrink. Doubling the resolution halved the mean difference here
+  // (measured 2.1×; ~4× is the smooth-region rate, the pixels whose footprint holds a fast
+  // change of shading — the lid knob's highlight near its pole — converge more slowly);
+  // asserted > 1.6×, i.e. at least first order.
+  const ShadeDifference coarse = PerPixelVersusPerSample(240);
+  const ShadeDifference fine = PerPixelVersusPerSample(480);
+  // The stated agreement at 480 px (linear colour 0..1; measured mean 3.4e-4, p99 5.7e-3,
+  // max 0.091): mean below 1e-3 (a quarter of an 8-bit step), 99% of channels below 1e-2,
+  // every channel below 0.15.
+  EXPECT_LT(fine.mean, 1e-3);
+  EXPECT_LT(fine.p99, 1e-2f);
+  EXPECT_LT(fine.max, 0.15f);
+  EXPECT_GT(coarse.mean / fine.mean, 1.6);
 }
 
 TEST(RenderTest, DefaultTeapotIsFramedAndHasAHighlight) {
