@@ -72,6 +72,67 @@ bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
   return true;
 }
 
+namespace {
+
+// The separable resolve works on lanes of kLanes samples: each sample pixel's samples are
+// copied into a slot of SampleSlots(spp) entries (unused ones weigh 0), so the inner loop has a
+// fixed trip count and keeps kLanes partial sums, which the compiler vectorizes without
+// reassociating anything — the sums, and so the image, are the same for every tiling.
+constexpr int kLanes = 4;
+int SampleSlots(int spp) {
+  return (spp + kLanes - 1) / kLanes * kLanes;
+}
+
+// One output pixel of a separable filter: Σw, Σw·α, Σw·c over the (2m+1)² sample pixels
+// around it, each sample's weight the product of its two 1-D factors toward this pixel.
+void ResolveSeparablePixel(const FilmScratch& sc, int rowSlots, int slots, int taps, int qx0,
+                           int qy0, float* out) {
+  float w[kLanes] = {}, a[kLanes] = {}, r[kLanes] = {}, g[kLanes] = {}, b[kLanes] = {};
+  for (int ey = 0; ey < taps; ++ey) {
+    for (int ex = 0; ex < taps; ++ex) {
+      // The sample pixel at offset (ex − m, ey − m) from this one: its weights toward this
+      // pixel are in planes ex and ey (see ResolvePixels).
+      const size_t base = size_t(qy0 + ey) * rowSlots + size_t(qx0 + ex) * slots;
+      const float* wx = &sc.wx[size_t(ex) * sc.planeSize + base];
+      const float* wy = &sc.wy[size_t(ey) * sc.planeSize + base];
+      const float* hit = &sc.alpha[base];
+      const float* cr = &sc.red[base];
+      const float* cg = &sc.green[base];
+      const float* cb = &sc.blue[base];
+      for (int s0 = 0; s0 < slots; s0 += kLanes) {
+        for (int l = 0; l < kLanes; ++l) {
+          const float ww = wx[s0 + l] * wy[s0 + l];
+          w[l] += ww;
+          a[l] += ww * hit[s0 + l];
+          r[l] += ww * cr[s0 + l];
+          g[l] += ww * cg[s0 + l];
+          b[l] += ww * cb[s0 + l];
+        }
+      }
+    }
+  }
+  float sumW = 0.0f, sumA = 0.0f, sumR = 0.0f, sumG = 0.0f, sumB = 0.0f;
+  for (int l = 0; l < kLanes; ++l) {
+    sumW += w[l];
+    sumA += a[l];
+    sumR += r[l];
+    sumG += g[l];
+    sumB += b[l];
+  }
+  // Normalize by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1);
+  // a negative-lobed filter whose weights cancel gives black.
+  if (std::abs(sumW) > 1e-20f) {
+    out[0] = sumR / sumW;
+    out[1] = sumG / sumW;
+    out[2] = sumB / sumW;
+    out[3] = sumA / sumW;
+  } else {
+    out[0] = out[1] = out[2] = out[3] = 0.0f;
+  }
+}
+
+}  // namespace
+
 void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& colour,
                    const FilterTable& filter, int x0, int y0, int x1, int y1, FilmScratch& sc,
                    Image* image) {
@@ -85,30 +146,65 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
   sc.pixelHit.assign(size_t(r.width) * r.height, 0);
   for (size_t k = 0; k < n; ++k)
     if (samples.id[k] != kNoHit) sc.pixelHit[k / spp] = 1;
+  auto background = [&](int px, int py) {
+    for (int qy = py - m; qy <= py + m; ++qy)
+      for (int qx = px - m; qx <= px + m; ++qx)
+        if (sc.pixelHit[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)]) return false;
+    return true;
+  };
 
-  // Separable: each sample's weight toward the pixel e ∈ [−m, m] pixels to its left/above is
-  // X(e − ½ + offset), stored at tap index e + m. The offsets are exact small numbers, so
-  // the weights do not depend on the tile.
-  const bool separable = filter.Separable();
-  if (separable) {
-    sc.wx.resize(n * taps);
-    sc.wy.resize(n * taps);
-    for (size_t k = 0; k < n; ++k) {
-      for (int e = -m; e <= m; ++e) {
-        sc.wx[k * taps + (e + m)] = filter.WeightX(float(e) - 0.5f + samples.x[k]);
-        sc.wy[k * taps + (e + m)] = filter.WeightY(float(e) - 0.5f + samples.y[k]);
+  if (filter.Separable()) {
+    // A sample in the sample pixel e ∈ [−m, m] pixels right of (below) an output pixel lies
+    // e − ½ + offset from that pixel's centre: its weight factor X(e − ½ + offset) is stored
+    // in plane e + m. The offsets are exact small numbers, so the
+    // weights do not depend on the tile. Colour is 0 for background samples (ShadeSamples),
+    // alpha is 1 for hits.
+    const int slots = SampleSlots(spp);
+    const int rowSlots = r.width * slots;
+    sc.planeSize = size_t(r.height) * rowSlots;
+    sc.wx.assign(sc.planeSize * taps, 0.0f);
+    sc.wy.assign(sc.planeSize * taps, 0.0f);
+    sc.alpha.resize(sc.planeSize);
+    sc.red.resize(sc.planeSize);
+    sc.green.resize(sc.planeSize);
+    sc.blue.resize(sc.planeSize);
+    for (size_t q = 0, k = 0; q < size_t(r.width) * r.height; ++q) {
+      for (int s = 0; s < slots; ++s) {
+        const size_t slot = q * slots + s;
+        if (s >= spp) {
+          sc.alpha[slot] = sc.red[slot] = sc.green[slot] = sc.blue[slot] = 0.0f;
+          continue;
+        }
+        for (int e = -m; e <= m; ++e) {
+          sc.wx[size_t(e + m) * sc.planeSize + slot] =
+              filter.WeightX(float(e) - 0.5f + samples.x[k]);
+          sc.wy[size_t(e + m) * sc.planeSize + slot] =
+              filter.WeightY(float(e) - 0.5f + samples.y[k]);
+        }
+        sc.alpha[slot] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
+        sc.red[slot] = colour[k].x;
+        sc.green[slot] = colour[k].y;
+        sc.blue[slot] = colour[k].z;
+        ++k;
       }
     }
+    for (int py = y0; py < y1; ++py) {
+      for (int px = x0; px < x1; ++px) {
+        float* out = image->Pixel(px, py);
+        if (background(px, py)) {
+          out[0] = out[1] = out[2] = out[3] = 0.0f;
+          continue;
+        }
+        ResolveSeparablePixel(sc, rowSlots, slots, taps, px - m - r.x0, py - m - r.y0, out);
+      }
+    }
+    return;
   }
 
   for (int py = y0; py < y1; ++py) {
     for (int px = x0; px < x1; ++px) {
       float* out = image->Pixel(px, py);
-      bool any = false;
-      for (int qy = py - m; qy <= py + m && !any; ++qy)
-        for (int qx = px - m; qx <= px + m && !any; ++qx)
-          any = sc.pixelHit[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)] != 0;
-      if (!any) {
+      if (background(px, py)) {
         out[0] = out[1] = out[2] = out[3] = 0.0f;
         continue;
       }
@@ -117,14 +213,11 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
       for (int qy = py - m; qy <= py + m; ++qy) {
         // Offset of the sample pixel's origin from this pixel's centre.
         const float ddy = float(qy - py) - 0.5f;
-        const int ey = qy - py + m;
         for (int qx = px - m; qx <= px + m; ++qx) {
           const float ddx = float(qx - px) - 0.5f;
-          const int ex = qx - px + m;
           size_t k = (size_t(qy - r.y0) * r.width + size_t(qx - r.x0)) * spp;
           for (int s = 0; s < spp; ++s, ++k) {
-            const float w = separable ? sc.wx[k * taps + ex] * sc.wy[k * taps + ey]
-                                      : filter.Weight(ddx + samples.x[k], ddy + samples.y[k]);
+            const float w = filter.Weight(ddx + samples.x[k], ddy + samples.y[k]);
             // Branch-free: background samples weigh in Σw only (their colour is 0).
             const float h = samples.id[k] != kNoHit ? w : 0.0f;
             sumW += w;
@@ -133,8 +226,6 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
           }
         }
       }
-      // Normalize by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1);
-      // a negative-lobed filter whose weights cancel gives black.
       if (std::abs(sumW) > 1e-20f) {
         out[0] = sumC.x / sumW;
         out[1] = sumC.y / sumW;

@@ -56,8 +56,11 @@ class FilterTable {
 
 /// Reusable per-thread buffers of the resolve.
 struct FilmScratch {
-  std::vector<float> wx, wy;      // separable filters: each sample's 1-D weights per offset
-  std::vector<uint8_t> pixelHit;  // per sample pixel: any sample hit
+  /// Separable filters: each sample's 1-D weights, one plane of planeSize slots per tap, and
+  /// its coverage and colour, in slots padded per sample pixel to whole vector lanes.
+  std::vector<float> wx, wy, alpha, red, green, blue;
+  size_t planeSize = 0;
+  std::vector<uint8_t> pixelHit;  ///< per sample pixel: any sample hit
 };
 
 /// Resolves image pixels [x0,x1)×[y0,y1) from `samples` (whose region must cover them plus
