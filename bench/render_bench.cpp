@@ -1,0 +1,71 @@
+// Whole renders of the default teapot scene (1920x1080, 16 spp, the framed camera and the
+// default key and fill lights, plastic), in one thread and in all: the shading frequency
+// (per pixel vs per sample) and the thread scaling of issue 6. Each benchmark reports the
+// stages of RenderStats as counters (seconds per render, summed over threads for the tile
+// stages). Real time, because the tile pass is parallel.
+//   build/release/patchlight_bench --benchmark_filter=Render --benchmark_repetitions=5
+#include "render/renderer.h"
+#include "shading/materials.h"
+#include "surfaces/builtin_models.h"
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+namespace patchlight {
+namespace {
+
+Scene TeapotScene() {
+  std::string error;
+  Scene scene;
+  scene.objects.push_back(SceneObject{.surface = BuiltinModel("builtin:teapot", &error)});
+  scene.materials = {*FindMaterialPreset("plastic")};
+  scene.autoCamera = true;
+  return scene;
+}
+
+// Arguments: shade frequency (0 per pixel, 1 per sample), threads (0 = all cores), shading
+// rate (micropolygon edge, pixels).
+void BM_RenderTeapot(benchmark::State& state) {
+  const Scene scene = TeapotScene();
+  RenderOptions options;
+  options.shade = state.range(0) == 0 ? ShadeFrequency::PerPixel : ShadeFrequency::PerSample;
+  options.threads = int(state.range(1));
+  options.shadingRate = double(state.range(2));
+  RenderStats sum;
+  for (auto _ : state) {
+    std::string error;
+    RenderStats stats;
+    const Image image = Render(scene, options, &error, &stats);
+    if (image.width == 0) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(image.rgba.data());
+    sum.diceSeconds += stats.diceSeconds;
+    sum.rasterSeconds += stats.rasterSeconds;
+    sum.shadeSeconds += stats.shadeSeconds;
+    sum.filterSeconds += stats.filterSeconds;
+    sum.threads = stats.threads;
+  }
+  const double n = double(state.iterations());
+  state.counters["threads"] = sum.threads;
+  state.counters["dice_s"] = sum.diceSeconds / n;
+  state.counters["raster_s"] = sum.rasterSeconds / n;
+  state.counters["shade_s"] = sum.shadeSeconds / n;
+  state.counters["filter_s"] = sum.filterSeconds / n;
+}
+BENCHMARK(BM_RenderTeapot)
+    ->ArgNames({"per_sample", "threads", "rate"})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->Args({0, 1, 4})
+    ->Args({0, 0, 1})
+    ->Args({1, 0, 1})
+    ->Args({0, 0, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+
+}  // namespace
+}  // namespace patchlight
