@@ -78,6 +78,12 @@ void ChooseRates(const PatchSet& surface, int patch, const glm::dmat4& worldFrom
                  std::array<int, 2>* innerRates) {
   const PatchDomain domain = surface.Domain(patch);
   const int numEdges = domain == PatchDomain::Quad ? 4 : 3;
+  if (options.uniformRate > 0) {
+    const int r = std::clamp(options.uniformRate, 1, std::max(1, options.maxRate));
+    *edgeRates = {r, r, r, numEdges == 4 ? r : 0};
+    *innerRates = {r, r};
+    return;
+  }
   constexpr int kPts = kEdgeSegments + 1;
   // Boundary curves, then (quads) the mid isolines v = ½ and u = ½ for the inner rates.
   const int numCurves = numEdges + (domain == PatchDomain::Quad ? 2 : 0);

@@ -28,6 +28,10 @@ struct DiceOptions {
   double margin = 2.0;
   /// Cull patches outside the view (CullPatch). Off only to check that culling is exact.
   bool cull = true;
+  /// > 0: every edge and inner rate is this value (clamped to [1, maxRate]) whatever the
+  /// patch's projected size: uniform dicing, the reference adaptive dicing is compared with.
+  /// Crack-free too: neighbours agree on every rate trivially.
+  int uniformRate = 0;
 };
 
 /// One diced grid vertex: raster position, camera depth, patch parameters.
@@ -62,7 +66,7 @@ struct DicedPatch {
 int EdgeRate(std::span<const glm::dvec3> raster, const DiceOptions& options);
 
 /// Edge and inner rates of a patch (edges in surfaces/tessellation.h order), from samples of
-/// its boundary curves and of its mid isolines.
+/// its boundary curves and of its mid isolines (or all options.uniformRate when that is > 0).
 void ChooseRates(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
                  const Camera& camera, const DiceOptions& options, std::array<int, 4>* edgeRates,
                  std::array<int, 2>* innerRates);

@@ -23,6 +23,7 @@ target_sources(unit_tests PRIVATE
   tessellation_test.cpp
   camera_test.cpp
   render_test.cpp
+  render_invariants_test.cpp
   image_io_test.cpp
 )
 
