@@ -170,7 +170,8 @@ CommandRunner AddStudyCommand(CLI::App& app) {
       "Normal-accuracy study: tessellate every patch on an N x N grid, weld the seams, estimate "
       "vertex normals by each method and report the angle to the exact normal (degrees) at "
       "mesh vertices, boundary and near-degenerate vertices, and interior sample points, with "
-      "the convergence order over the levels.");
+      "the convergence order over the levels. For a subdivision cage, --refine K,... studies the "
+      "control cage refined K times against the exact limit normals (rows 'refined:<method>').");
   AddModelOptions(cmd, &args->model, /*modelRequired=*/true);
   CLI::Option* levels =
       cmd->add_option("--levels", args->levels, "Grid cells per patch edge, e.g. 8,16,32,64")

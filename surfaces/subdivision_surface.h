@@ -193,6 +193,10 @@ inline constexpr std::int64_t kMaxRefinedFaces = std::int64_t{1} << 22;
 /// level outside 0..kMaxRefineLevel, a refined cage above kMaxRefinedFaces faces, the bilinear
 /// scheme (its limit surface is the cage's own facets: no normal at a vertex), or level 0 of a
 /// Catmull-Clark cage with non-quad faces (Far's limit masks assume quads).
+/// Far's limit masks depend on each vertex's rule at level k only: they are exact wherever the
+/// vertex and its incident edges are smooth or infinitely sharp, but a vertex on a semi-sharp
+/// feature that has not decayed by level k gets the sharp rule's limit (class Sharp, which the
+/// study reports with the boundary, apart from the smooth vertices).
 bool RefineCage(const SubdivisionSurface& surface, int levels, RefinedCage* out,
                 std::string* error);
 
