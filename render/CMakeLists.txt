@@ -19,6 +19,10 @@ target_sources(render PRIVATE
 target_sources(render PRIVATE
   error_map.cpp
 )
+# AOVs: per-pixel depth, normal, position, (u,v), patch and error channels for EXR (issue 8).
+target_sources(render PRIVATE
+  aov.cpp
+)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
   PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb

@@ -1,8 +1,21 @@
 // patchlight — render: image files, through OpenImageIO (only this file and film.cpp see it).
 //
-// Formats by extension (case-insensitive): .exr linear float RGBA, premultiplied (the EXR
-// convention); .png and .tif/.tiff 8-bit, sRGB-encoded, with unassociated alpha (colour
-// divided by coverage before encoding, as those formats expect).
+// Formats by extension (case-insensitive):
+//  - .exr: linear float RGBA, premultiplied (the EXR convention), then the image's AOV channels
+//    (Image::aovChannels, render/aov.h), all 32-bit float. ImageWriteOptions::bits does not
+//    apply (the caller rejects --bits for EXR).
+//  - .png, .tif/.tiff: 8-bit (or 16-bit, ImageWriteOptions::bits) sRGB-encoded RGBA with
+//    unassociated alpha (colour divided by coverage before encoding, as those formats expect).
+//    They cannot hold AOVs: WriteImage refuses an image that has some.
+//
+// Metadata: Software and ImageDescription always; the ImageMetadata::attributes (render settings,
+// RenderAttributes) into every format, typed in EXR (int, float, string, v3f), as text where
+// the format stores only text (PNG text chunks). TIFF keeps only its own tags (Software,
+// ImageDescription, ...): OpenImageIO's TIFF writer drops other names, so the settings reach a
+// TIFF through ImageDescription only.
+//
+// Memory: the image is converted and written in strips of scanlines (kWriteStripRows), so
+// writing needs a few MB beyond the image itself, whatever its size.
 //
 // Error contract: false plus a one-line message naming the path. A write goes to a temporary
 // file in the target folder that is renamed into place only when complete, so a failed write
@@ -11,23 +24,73 @@
 
 #include "render/scene.h"
 
+#include <glm/vec3.hpp>
+
+#include <span>
 #include <string>
+#include <variant>
+#include <vector>
 
 namespace patchlight {
+
+/// One image attribute ("patchlight:spp" = 16).
+struct ImageAttribute {
+  std::string name;
+  std::variant<int, float, std::string, glm::vec3> value;
+};
 
 struct ImageMetadata {
   std::string software = "patchlight 0.1.0";  ///< "Software"
   std::string description;                    ///< "ImageDescription", e.g. DescribeRender()
+  std::vector<ImageAttribute> attributes;     ///< e.g. RenderAttributes()
 };
 
-/// Writes `image` (linear, premultiplied RGBA) to `path`; see the contract above.
+struct ImageWriteOptions {
+  int bits = 8;  ///< PNG and TIFF: 8 or 16 bits per channel; EXR: ignored (always float)
+  /// zlib level of PNG (0–9). OpenImageIO's default is 6; 1 writes the default 1920x1080
+  /// teapot ~3.5× faster for a file ~10% larger (README, "Output").
+  int pngCompression = 3;
+};
+
+/// Rows converted and written per write_scanlines call (a 3840-wide 16-bit RGBA strip of 64
+/// rows is 2 MB).
+inline constexpr int kWriteStripRows = 64;
+
+/// Writes `image` (linear, premultiplied RGBA, plus AOVs for EXR) to `path`; see the contract
+/// above. False for bits other than 8 or 16, or AOVs in a format other than EXR.
+bool WriteImage(const std::string& path, const Image& image, const ImageMetadata& metadata,
+                const ImageWriteOptions& options, std::string* error);
+
+/// WriteImage with the default ImageWriteOptions (8-bit).
 bool WriteImage(const std::string& path, const Image& image, const ImageMetadata& metadata,
                 std::string* error);
+
+/// The settings of a render as image attributes, all named "patchlight:…": mode, width,
+/// height, spp (after rounding to a square), shade, shadingRate, filter, filterWidth (0: the
+/// filter's own), seed, projection, eye, target, up, fov or orthoHeight, meshNormals and
+/// meshLevel (mesh modes), and model: the file names (no folders) of `models`, joined by ", ".
+/// `camera` is the camera the render used (the framed one when the scene asked for framing).
+std::vector<ImageAttribute> RenderAttributes(const RenderOptions& options, const CameraDesc& camera,
+                                             std::span<const std::string> models);
+
+/// True when `path`'s extension names a format that holds AOVs and float data (.exr).
+bool IsFloatImagePath(const std::string& path);
 
 /// Reads the first 4 channels (missing ones: 0, alpha 1) of any image OpenImageIO reads, as
 /// stored: no colour conversion and no (un)premultiplication (8-bit k reads as k/255). Meant
 /// for tests and comparisons; `description` (may be null) receives ImageDescription.
 bool ReadImage(const std::string& path, Image* image, std::string* error,
                std::string* description = nullptr);
+
+/// Reads the named channels of an image file, interleaved per pixel in the order of `names`
+/// (rows top to bottom). False with a message naming the path and the first missing channel.
+bool ReadImageChannels(const std::string& path, std::span<const std::string> names, int* width,
+                       int* height, std::vector<float>* values, std::string* error);
+
+/// Every attribute of an image file as (name, value as text): strings as they are, numbers and
+/// vectors in OpenImageIO's notation ("16", "0 -10 5"). For tests and `patchlight info`.
+bool ReadImageAttributes(const std::string& path,
+                         std::vector<std::pair<std::string, std::string>>* attributes,
+                         std::string* error);
 
 }  // namespace patchlight

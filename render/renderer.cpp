@@ -1,6 +1,7 @@
 // The pipeline: validate, frame, dice, bin, then tiles in parallel (rasterize, shade, filter).
 #include "render/renderer.h"
 
+#include "render/aov.h"
 #include "render/camera.h"
 #include "render/dicer.h"
 #include "render/error_map.h"
@@ -59,7 +60,7 @@ bool Validate(const Scene& scene, const RenderOptions& o, std::string* error) {
                   std::to_string(obj.material) + " out of range (" +
                   std::to_string(scene.materials.size()) + " materials)");
   }
-  return ShadingModeSupported(o.mode, error);
+  return ShadingModeSupported(o.mode, error) && AovsSupported(o, error);
 }
 
 Bounds3 WorldBounds(const Scene& scene) {
@@ -83,6 +84,7 @@ struct TileWorkspace {
   FilmScratch film;
   std::vector<glm::vec3> colour;
   std::vector<const DicedPatch*> patches;
+  AovScratch aov;
   double raster = 0.0, shade = 0.0, filter = 0.0;
   int64_t overlaps = 0, shaded = 0;
   float minDepth = std::numeric_limits<float>::infinity();
@@ -217,6 +219,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   image.width = width;
   image.height = height;
   image.rgba.assign(size_t(width) * height * 4, 0.0f);
+  const AovSetup aovSetup = MakeAovSetup(scene, options, setup, &image);
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
   const Clock::time_point tTiles = Clock::now();
   arena.execute([&] {
@@ -244,6 +247,8 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         const Clock::time_point b = Clock::now();
         ws.shaded += ShadeSamples(ws.samples, ws.patches, setup, ws.scratch, ws.colour, x0, y0, x1,
                                   y1, &ws.minDepth, &ws.maxDepth);
+        // AOVs (render/aov.h): one representative sample per pixel; counted as shading.
+        WriteTileAovs(ws.samples, ws.patches, aovSetup, ws.aov, x0, y0, x1, y1, &image);
         const Clock::time_point c = Clock::now();
         ResolvePixels(ws.samples, ws.colour, filter, x0, y0, x1, y1, ws.film, &image);
         const Clock::time_point d = Clock::now();

@@ -80,6 +80,10 @@ enum class ShadeFrequency {
   PerSample,
 };
 
+/// Per-pixel data channels written next to RGBA into an EXR (render/aov.h says what each
+/// holds, and the rule that picks one representative sample per pixel).
+enum class Aov { Z, N, P, UV, Patch, Error };
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Phong;
   int width = 1920;
@@ -101,6 +105,8 @@ struct RenderOptions {
   double maxErrorDegrees = 0.0;
   bool errorLogScale = false;  ///< Error mode: a logarithmic colour scale (3 decades)
   bool errorColorBar = true;   ///< Error mode: draw the labelled colour bar into the image
+  /// AOVs to compute (Image::aovChannels), in this order; empty: none.
+  std::vector<Aov> aovs{};
 };
 
 /// Largest RenderOptions::meshLevel a render accepts: 256² cells per patch is finer than any
@@ -112,6 +118,10 @@ struct Image {
   int width = 0;
   int height = 0;
   std::vector<float> rgba;  ///< width·height·4
+  /// AOV channel names (render/aov.h), empty unless RenderOptions::aovs asked for some.
+  std::vector<std::string> aovChannels{};
+  /// AOV values, interleaved per pixel: aov[(y·width + x)·aovChannels.size() + c].
+  std::vector<float> aov{};
 
   float* Pixel(int x, int y) { return &rgba[(size_t(y) * width + x) * 4]; }
   const float* Pixel(int x, int y) const { return &rgba[(size_t(y) * width + x) * 4]; }

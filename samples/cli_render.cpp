@@ -6,6 +6,7 @@
 #include "samples/cli.h"
 #include "samples/cli_model.h"
 
+#include "render/aov.h"
 #include "render/camera.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
@@ -17,6 +18,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -49,6 +51,8 @@ struct RenderArgs {
   std::optional<double> maxError;
   bool logScale = false;
   bool quiet = false;
+  std::string aovs;
+  std::optional<int> bits;
 };
 
 // The documented limits of one render (larger images or sample counts are almost surely a
@@ -202,17 +206,49 @@ int RunRender(const RenderArgs& args) {
     if (SamePath(output, in))
       return Fail(output + ": refusing to write the image over an input file");
 
+  // 6. What the output format can hold, checked before the render: AOVs and float data need
+  //    EXR; --bits chooses 8 or 16 bits for PNG and TIFF, and EXR is always 32-bit float.
+  const bool floatOutput = IsFloatImagePath(output);
+  if (!args.aovs.empty()) {
+    if (!ParseAovList(args.aovs, &options.aovs, &error)) return Fail(error);
+    if (!floatOutput)
+      return Fail("--aov: " + output + ": AOV channels need an .exr output (PNG and TIFF hold " +
+                  "only RGBA)");
+  }
+  ImageWriteOptions writeOptions;
+  if (args.bits) {
+    if (floatOutput)
+      return Fail("--bits: " + output + ": EXR is always written as 32-bit float; --bits " +
+                  "applies to .png and .tif");
+    writeOptions.bits = *args.bits;
+  }
+
   RenderStats stats;
   Image image = Render(scene, options, &error, &stats);
   if (image.width == 0) return Fail(error);
-  ImageMetadata metadata{.description = DescribeRender(options)};
-  if (!WriteImage(output, image, metadata, &error)) return Fail(error);
+  // The settings go into the file; the camera is the one the render used (Render frames the
+  // scene the same way when asked to: same points, same aspect).
+  const CameraDesc usedCamera =
+      scene.autoCamera ? FramePoints(FramingPoints(scene), double(options.width) / options.height)
+                       : scene.camera;
+  std::vector<std::string> modelNames;
+  for (const ObjectDesc& desc : file.objects) modelNames.push_back(desc.model);
+  ImageMetadata metadata{.description = DescribeRender(options),
+                         .attributes = RenderAttributes(options, usedCamera, modelNames)};
+  if (isScene)
+    metadata.attributes.push_back(
+        {"patchlight:scene", std::filesystem::path(input).filename().string()});
+  const auto writeStart = std::chrono::steady_clock::now();
+  if (!WriteImage(output, image, metadata, writeOptions, &error)) return Fail(error);
+  const double writeSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   if (!args.quiet)
     std::fprintf(stderr,
                  "patchlight: wrote %s (%dx%d, %d spp, %d patches, %lld micropolygons) in "
-                 "%.2f s\n",
+                 "%.2f s, file written in %.2f s\n",
                  output.c_str(), options.width, options.height, stats.samplesPerPixel,
-                 stats.patches, static_cast<long long>(stats.micropolygons), stats.totalSeconds);
+                 stats.patches, static_cast<long long>(stats.micropolygons), stats.totalSeconds,
+                 writeSeconds);
   if (!args.quiet && options.mode == RenderMode::Error)
     std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s, level %d)\n",
                  stats.maxErrorDegrees, std::string(NormalMethodName(options.meshNormals)).c_str(),
@@ -232,8 +268,9 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
       "render",
-      "Render a model or a JSON scene to an image (.png 8-bit sRGB, .exr linear float, .tif "
-      "8-bit sRGB; alpha is coverage). Every visible sample is lit with the exact normal.");
+      "Render a model or a JSON scene to an image (.png or .tif 8- or 16-bit sRGB, .exr linear "
+      "float with optional AOVs; alpha is coverage). Every visible sample is lit with the exact "
+      "normal.");
   AddModelOptions(cmd, &args->model, /*modelRequired=*/false);
   cmd->get_option("model")->description(cmd->get_option("model")->get_description() +
                                         "; or a .json scene file");
@@ -295,6 +332,13 @@ CommandRunner AddRenderCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 180.0));
   cmd->add_flag("--log-scale", args->logScale,
                 "Error mode: logarithmic colour scale over 3 decades below the maximum");
+  cmd->add_option(
+      "--aov", args->aovs,
+      "Data channels next to RGBA, comma-separated, .exr only: " + JoinNames(AovNames()) +
+          " (one representative sample per pixel; see the README's Output section)");
+  cmd->add_option("--bits", args->bits,
+                  "Bits per channel of .png and .tif: 8 or 16 (default 8; .exr is float)")
+      ->check(CLI::IsMember(std::vector<int>{8, 16}));
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +

@@ -1,11 +1,14 @@
-// Image output: EXR round trip exact, PNG sRGB-encoded, failed writes leave nothing behind.
+// Image output: EXR round trip exact (with AOV channels), PNG/TIFF sRGB-encoded at 8 and 16
+// bits, render settings in the metadata, failed writes leave nothing behind.
 #include "render/image_io.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <random>
 
 namespace patchlight {
@@ -114,6 +117,124 @@ TEST(ImageIoTest, WriteFailureInsideTheWriterLeavesNoTemporary) {
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1);
+}
+
+// sRGB encoding of a straight (un-premultiplied) linear value, the formula the writer applies.
+double Srgb(double c) {
+  c = std::clamp(c, 0.0, 1.0);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+
+TEST(ImageIoTest, SixteenBitPngAndTiffMatchTheEightBitValues) {
+  const fs::path dir = FreshDir("image_io_16");
+  const Image img = RandomImage(37, 29, 4);
+  for (const char* ext : {".png", ".tif"}) {
+    Image back8, back16;
+    std::string error;
+    const std::string p8 = (dir / (std::string("a8") + ext)).string();
+    const std::string p16 = (dir / (std::string("a16") + ext)).string();
+    ASSERT_TRUE(WriteImage(p8, img, {}, ImageWriteOptions{.bits = 8}, &error)) << error;
+    ASSERT_TRUE(WriteImage(p16, img, {}, ImageWriteOptions{.bits = 16}, &error)) << error;
+    ASSERT_TRUE(ReadImage(p8, &back8, &error)) << error;
+    ASSERT_TRUE(ReadImage(p16, &back16, &error)) << error;
+    ASSERT_EQ(back16.rgba.size(), img.rgba.size());
+    int finer = 0;
+    for (size_t p = 0; p < img.rgba.size(); p += 4) {
+      const double a = img.rgba[p + 3];
+      for (int c = 0; c < 4; ++c) {
+        const double want = c == 3 ? a : Srgb(a > 0.0 ? img.rgba[p + c] / a : 0.0);
+        // 16-bit: half a code (0.5/65535) plus float rounding of the encoding (~1e-7).
+        EXPECT_NEAR(back16.rgba[p + c], want, 0.5 / 65535 + 1e-6) << ext << " value " << p + c;
+        // Against the 8-bit file: its half code, plus the 16-bit half code.
+        EXPECT_NEAR(back16.rgba[p + c], back8.rgba[p + c], 0.5 / 255 + 0.5 / 65535 + 1e-6) << ext;
+        const double code8 = back16.rgba[p + c] * 255.0;
+        if (std::abs(code8 - std::round(code8)) > 0.01) ++finer;
+      }
+    }
+    // A 16-bit file really holds more than 256 levels (random values almost never fall on
+    // multiples of 1/255).
+    EXPECT_GT(finer, int(img.rgba.size()) / 2) << ext;
+  }
+  std::string error;
+  EXPECT_FALSE(
+      WriteImage((dir / "b.png").string(), img, {}, ImageWriteOptions{.bits = 12}, &error));
+  EXPECT_NE(error.find("8 or 16"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(dir / "b.png"));
+}
+
+TEST(ImageIoTest, ExrHoldsAovChannelsAcrossStrips) {
+  const fs::path dir = FreshDir("image_io_aov");
+  // More rows than one strip, not a multiple of it: the last strip is partial.
+  const int w = 11, h = kWriteStripRows * 2 + 5;
+  Image img = RandomImage(w, h, 5);
+  img.aovChannels = {"Z", "patch", "uv.u"};
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> d(-10.0f, 10.0f);
+  img.aov.resize(size_t(w) * h * 3);
+  for (float& v : img.aov) v = d(rng);
+  img.aov[0] = std::numeric_limits<float>::infinity();  // the Z of "no surface"
+  std::string error;
+  const std::string path = (dir / "a.exr").string();
+  ASSERT_TRUE(WriteImage(path, img, {}, &error)) << error;
+  Image back;
+  ASSERT_TRUE(ReadImage(path, &back, &error)) << error;
+  EXPECT_TRUE(back.rgba == img.rgba);  // R, G, B, A stay the first four channels
+  int rw = 0, rh = 0;
+  std::vector<float> values;
+  ASSERT_TRUE(ReadImageChannels(path, img.aovChannels, &rw, &rh, &values, &error)) << error;
+  EXPECT_EQ(rw, w);
+  EXPECT_EQ(rh, h);
+  EXPECT_TRUE(values == img.aov);  // float: bit-exact, every strip in its place
+  const std::vector<std::string> missing{"N.x"};
+  EXPECT_FALSE(ReadImageChannels(path, missing, &rw, &rh, &values, &error));
+  EXPECT_NE(error.find("N.x"), std::string::npos) << error;
+
+  // PNG and TIFF cannot hold AOVs: refused, and nothing written.
+  for (const char* name : {"a.png", "a.tif"}) {
+    EXPECT_FALSE(WriteImage((dir / name).string(), img, {}, &error));
+    EXPECT_NE(error.find(".exr"), std::string::npos) << error;
+    EXPECT_FALSE(fs::exists(dir / name));
+  }
+}
+
+TEST(ImageIoTest, RenderSettingsReadBackFromTheMetadata) {
+  const fs::path dir = FreshDir("image_io_meta");
+  RenderOptions options;
+  options.samplesPerPixel = 10;  // rounds to 9 (3×3 strata)
+  options.shadingRate = 0.5;
+  options.filter = "box";
+  CameraDesc camera;
+  camera.eye = {1.0, -10.0, 5.5};
+  const std::vector<std::string> models{"/home/someone/models/teapot.bpt", "builtin:sphere"};
+  ImageMetadata meta{.description = "patchlight render: test",
+                     .attributes = RenderAttributes(options, camera, models)};
+  const Image img = RandomImage(8, 8, 7);
+  for (const char* name : {"a.exr", "a.png"}) {
+    std::string error;
+    const std::string path = (dir / name).string();
+    ASSERT_TRUE(WriteImage(path, img, meta, &error)) << error;
+    std::vector<std::pair<std::string, std::string>> list;
+    ASSERT_TRUE(ReadImageAttributes(path, &list, &error)) << error;
+    std::map<std::string, std::string> attrs(list.begin(), list.end());
+    EXPECT_EQ(attrs["ImageDescription"], "patchlight render: test") << name;
+    EXPECT_EQ(attrs["Software"], "patchlight 0.1.0") << name;
+    EXPECT_EQ(attrs["patchlight:mode"], "phong") << name;
+    EXPECT_EQ(attrs["patchlight:spp"], "9") << name;
+    EXPECT_EQ(attrs["patchlight:filter"], "box") << name;
+    EXPECT_EQ(attrs["patchlight:projection"], "perspective") << name;
+    EXPECT_EQ(std::stod(attrs["patchlight:shadingRate"]), 0.5) << name;
+    EXPECT_EQ(std::stod(attrs["patchlight:fov"]), 40.0) << name;
+    // The eye, as three numbers whatever the separator (EXR "1, -10, 5.5", PNG "1 -10 5.5").
+    std::string eye = attrs["patchlight:eye"];
+    std::replace(eye.begin(), eye.end(), ',', ' ');
+    double x = 0, y = 0, z = 0;
+    ASSERT_EQ(std::sscanf(eye.c_str(), "%lf %lf %lf", &x, &y, &z), 3) << name << ": " << eye;
+    EXPECT_EQ(glm::dvec3(x, y, z), camera.eye) << name;
+    // File names only: no folder of the user's machine in a shared image.
+    EXPECT_EQ(attrs["patchlight:model"], "teapot.bpt, builtin:sphere") << name;
+    for (const auto& [key, value] : list)
+      EXPECT_EQ(value.find("/home/"), std::string::npos) << key << " = " << value;
+  }
 }
 
 }  // namespace
