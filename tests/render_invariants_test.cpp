@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -179,29 +180,42 @@ glm::dvec3 RayDir(const Camera& cam, double x, double y) {
   return glm::dvec3(cam.worldFromCamera() * glm::dvec4(dirCam, 0.0));
 }
 
-// How deep every ray through pixel (x, y)'s square dips into the solid: rho − min over the
-// centre ray of f(p) + h·depth(p)/ppu, with h = the pixel's half-diagonal plus 0.01 px (float
-// raster coordinates and barycentrics: ~1e-5 px at 96 px). A ray through any point of the
-// pixel passes, at the same depth, within h·depth/ppu of p, so f there is < f(p) + h·depth/ppu
-// (f is 1-Lipschitz). Sampled at 128 depths: a sampled minimum is a real point, so the
-// result never overstates the depth (−1 when the ray misses the bounding ball).
-double PixelDepthInSolid(const Camera& cam, const Solid& solid, int x, int y) {
+// How deep the rays through pixel (x, y)'s square dip into the solid: g(t) = f(p) + h·t/ppu at
+// 129 depths t along the centre ray (p = eye + t·dir, t the depth), with h the pixel's
+// half-diagonal plus 0.01 px (float raster coordinates and barycentrics: ~1e-5 px here). A ray
+// through any point of the pixel passes, at depth t, within h·t/ppu of p, so where
+// g(t) < rho − δ every ray through the pixel is inside the solid shrunk by δ at depth t (f is
+// 1-Lipschitz). The samples are real points, so this never overstates the depth. Empty when
+// the ray misses the bounding ball.
+struct RayProfile {
+  std::vector<double> t, g;
+  // The first depth at which every ray through the pixel is deeper than `delta` inside the
+  // solid; +inf if none.
+  double FirstDeeperThan(double rho, double delta) const {
+    for (size_t i = 0; i < t.size(); ++i)
+      if (g[i] < rho - delta) return t[i];
+    return std::numeric_limits<double>::infinity();
+  }
+};
+
+RayProfile PixelProfile(const Camera& cam, const Solid& solid, int x, int y) {
   const double h = 0.70711 + 0.01;
   const glm::dvec3 o = cam.Eye(), d = RayDir(cam, x + 0.5, y + 0.5);
   // |o + t·d|² = R²: a t² + 2 b t + c = 0.
   const double a = glm::dot(d, d), b = glm::dot(o, d);
   const double c = glm::dot(o, o) - solid.boundRadius * solid.boundRadius;
   const double disc = b * b - a * c;
-  if (disc <= 0.0) return -1.0;
+  RayProfile prof;
+  if (disc <= 0.0) return prof;
   const double t0 = std::max(0.0, (-b - std::sqrt(disc)) / a), t1 = (-b + std::sqrt(disc)) / a;
-  if (t1 <= t0) return -1.0;
-  double best = 1e300;
+  if (t1 <= t0) return prof;
   constexpr int kSteps = 128;
   for (int i = 0; i <= kSteps; ++i) {
     const double t = t0 + (t1 - t0) * i / kSteps;
-    best = std::min(best, solid.f(o + t * d) + h * t / cam.PixelsPerUnit());
+    prof.t.push_back(t);
+    prof.g.push_back(solid.f(o + t * d) + h * t / cam.PixelsPerUnit());
   }
-  return solid.rho - best;
+  return prof;
 }
 
 // The lowest f over the triangle abc whose vertices are within 1e-12 of the surface f = rho,
@@ -276,26 +290,40 @@ void ExpectNoCrackAnalytic(const char* name, const Solid& solid) {
     const CameraDesc desc = RandomView(rng, glm::dvec3(0.0), 2.5, 6.0, 0.3);
     const Scene scene = OneObject(surface, desc);
     const Camera cam(desc, kCrackSize, kCrackSize);
-    std::vector<double> depthIn(kCrackSize * kCrackSize);
+    std::vector<RayProfile> profile(kCrackSize * kCrackSize);
     for (int y = 0; y < kCrackSize; ++y)
       for (int x = 0; x < kCrackSize; ++x)
-        depthIn[y * kCrackSize + x] = PixelDepthInSolid(cam, solid, x, y);
+        profile[y * kCrackSize + x] = PixelProfile(cam, solid, x, y);
     for (int r = 0; r < 2; ++r) {
       const RenderOptions opt = CrackOptions(kRates[r], uint32_t(view));
       std::string error;
       const Image img = Render(scene, opt, &error);
       ASSERT_EQ(img.width, kCrackSize) << error;
-      const double delta =
-          ChordErrorBound(*surface, cam, RenderDiceOptions(scene, opt, 0), solid.rho, solid.f);
+      const DiceOptions dice = RenderDiceOptions(scene, opt, 0);
+      const double delta = ChordErrorBound(*surface, cam, dice, solid.rho, solid.f);
+      // The same samples as Render's (same dicing, rasterizer and sample positions), for
+      // their depths: a crack in a closed surface mostly shows its far wall, not background.
+      Visibility vis;
+      DiceAndRasterize(scene, cam, opt, dice, 0, &vis);
       ++tally[r].views;
       for (int y = 0; y < kCrackSize; ++y) {
         for (int x = 0; x < kCrackSize; ++x) {
-          if (!(depthIn[y * kCrackSize + x] > delta)) continue;
+          const double tDeep = profile[y * kCrackSize + x].FirstDeeperThan(solid.rho, delta);
+          if (!std::isfinite(tDeep)) continue;
           ++tally[r].certain;
           ASSERT_EQ(img.Pixel(x, y)[3], 1.0f)
               << name << ": background inside the silhouette at pixel " << x << "," << y
               << ", view " << view << " (eye " << desc.eye.x << "," << desc.eye.y << ","
               << desc.eye.z << "), shading rate " << kRates[r] << ", chord bound " << delta;
+          // Every ray through the pixel is inside the mesh by depth tDeep, so each sample's
+          // visible point is at most that deep (1e-5 relative: float depth interpolation).
+          for (int k = 0; k < 4; ++k) {
+            const size_t q = (size_t(y) * kCrackSize + x) * 4 + k;
+            ASSERT_NE(vis.samples.id[q], kNoHit) << name << " view " << view;
+            ASSERT_LE(vis.samples.depth[q], tDeep * (1.0 + 1e-5))
+                << name << ": a sample sees through the surface at pixel " << x << "," << y
+                << ", view " << view << ", shading rate " << kRates[r] << ", chord bound " << delta;
+          }
         }
       }
     }
@@ -440,7 +468,8 @@ TEST(RenderInvariantsTest, CatmarkTorusHasNoCrackFromRandomViews) {
       ASSERT_EQ(img.width, kCrackSize) << error;
       Visibility adaptive;
       DiceAndRasterize(scene, cam, opt, RenderDiceOptions(scene, opt, 0), 0, &adaptive);
-      const int m = 1 + int(std::ceil(0.5 * refEdge + ChordErrorPx(*surface, adaptive.diced, cam)));
+      const double e = ChordErrorPx(*surface, adaptive.diced, cam);
+      const int m = 1 + int(std::ceil(0.5 * refEdge + e));
       for (int y = m; y < kCrackSize - m; ++y) {
         for (int x = m; x < kCrackSize - m; ++x) {
           bool inside = true;
@@ -451,6 +480,18 @@ TEST(RenderInvariantsTest, CatmarkTorusHasNoCrackFromRandomViews) {
           ASSERT_EQ(img.Pixel(x, y)[3], 1.0f)
               << "catmark_torus: background inside the silhouette at pixel " << x << "," << y
               << ", view " << view << ", shading rate " << kRates[r] << ", margin " << m;
+          // And no sample sees through to a farther wall: its depth is the reference's to
+          // within the two meshes' distance from the surface (Lref/2 + E px, 0.01 px of float
+          // slack) along a ray at most 71.6° from the normal (SmoothlyCoveredPixels: ×√10,
+          // rounded up to 4).
+          for (int k = 0; k < 4; ++k) {
+            const size_t q = (size_t(y) * kCrackSize + x) * 4 + k;
+            const double dRef = ref.samples.depth[q];
+            const double tol = 4.0 * (0.5 * refEdge + e + 0.01) * dRef / cam.PixelsPerUnit();
+            ASSERT_LE(adaptive.samples.depth[q], dRef + tol)
+                << "catmark_torus: a sample sees through the surface at pixel " << x << "," << y
+                << ", view " << view << ", shading rate " << kRates[r];
+          }
         }
       }
     }
