@@ -3,8 +3,9 @@
 
     samples/plot_study.py study.csv -o study.png [--metric rms|max|mean|p99] [--sites a,b]
 
-One log-log panel per site (vertex, interior-sample, boundary, near-degenerate), one line per
-method: error in degrees against N (grid cells per patch edge). The legend gives each line's
+One log-log panel per site (vertex, interior-sample, boundary, near-degenerate, and for the
+refined cages of subdivision models extraordinary), one line per method: error in degrees
+against N (grid cells per patch edge; 2^k for a cage refined k times). The legend gives each line's
 convergence order p, error ~ N^-p, from the least-squares slope of log(error) against log(N) --
 the same fit `patchlight study` prints. Methods that are exact (every error <= 1e-9 degrees,
 the study's kExactDegrees) are drawn but labelled "exact" instead of an order.
@@ -22,7 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-SITES = ["vertex", "interior-sample", "boundary", "near-degenerate"]
+SITES = ["vertex", "interior-sample", "boundary", "near-degenerate", "extraordinary"]
 EXACT_DEGREES = 1e-9
 COLUMNS = ["model", "level", "method", "site", "count", "max_deg", "rms_deg", "mean_deg",
            "p99_deg"]
