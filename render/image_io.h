@@ -47,9 +47,9 @@ struct ImageMetadata {
 
 struct ImageWriteOptions {
   int bits = 8;  ///< PNG and TIFF: 8 or 16 bits per channel; EXR: ignored (always float)
-  /// zlib level of PNG (0–9). OpenImageIO's default is 6; 1 writes the default 1920x1080
-  /// teapot ~3.5× faster for a file ~10% larger (README, "Output").
-  int pngCompression = 3;
+  /// zlib level of PNG (0–9). OpenImageIO's default is 6; 4 writes the default 1920x1080
+  /// teapot in 0.15 s instead of 0.21 s for a file 14% larger (322 KB instead of 282 KB).
+  int pngCompression = 4;
 };
 
 /// Rows converted and written per write_scanlines call (a 3840-wide 16-bit RGBA strip of 64
