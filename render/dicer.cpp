@@ -68,7 +68,20 @@ int EdgeRate(std::span<const glm::dvec3> raster, const DiceOptions& options) {
       length += std::min(a, b) + std::max(a, b);
     }
   }
-  const double rate = std::ceil(length / std::max(options.shadingRate, 1e-6));
+  double rate = std::ceil(length / std::max(options.shadingRate, 1e-6));
+  // Flatness: the curve's second difference at spacing h = 1/segs is Δ² ≈ C''·h², and a chord
+  // of parameter length 1/n strays C''/(8n²) = Δ²·segs²/(8n²) from the curve, so n segments
+  // keep within `flatness` pixels once n ≥ segs·sqrt(|Δ²|max / (8·flatness)). (a + c) − 2b is
+  // the same in either direction (a + c commutes exactly), so the rate stays symmetric.
+  if (options.flatness > 0.0) {
+    double bend = 0.0;
+    for (size_t i = 1; i + 1 < n; ++i) {
+      const glm::dvec2 d =
+          (glm::dvec2(raster[i - 1]) + glm::dvec2(raster[i + 1])) - 2.0 * glm::dvec2(raster[i]);
+      bend = std::max(bend, glm::length(d));
+    }
+    rate = std::max(rate, std::ceil(double(segs) * std::sqrt(bend / (8.0 * options.flatness))));
+  }
   if (!(rate >= 1.0)) return 1;  // collapsed edge (length 0), or NaN from a broken evaluator
   return int(std::min(rate, double(options.maxRate)));
 }

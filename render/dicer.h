@@ -21,9 +21,14 @@
 namespace patchlight {
 
 struct DiceOptions {
-  double shadingRate = 1.0;  ///< target micropolygon edge length, pixels
-  int maxRate = 256;         ///< cap per edge and per inner direction
-  double nearDepth = 1e-6;   ///< vertices nearer than this are "behind the eye"
+  double shadingRate = 1.0;  ///< target (longest) micropolygon edge length, pixels
+  /// Largest distance, in pixels, a micropolygon edge may stray from the projected surface
+  /// curve (estimated from the curve's second differences); ≤ 0 turns the criterion off. It
+  /// bounds the silhouette's error and how far a sample's interpolated (u,v) lands from the
+  /// surface point under it, whatever the shading rate.
+  double flatness = 0.02;
+  int maxRate = 256;        ///< cap per edge and per inner direction
+  double nearDepth = 1e-6;  ///< vertices nearer than this are "behind the eye"
   /// Patches whose raster bounds miss [−margin, W+margin]×[−margin, H+margin] are culled.
   double margin = 2.0;
   /// Cull patches outside the view (CullPatch). Off only to check that culling is exact.
@@ -59,8 +64,9 @@ struct DicedPatch {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< raster bounds of the vertices in front of the eye
 };
 
-/// The rate an edge needs: ceil(projected length / shadingRate) clamped to [1, maxRate], with
-/// the length measured along the polyline `raster` (points at parameters j/(n−1)). Symmetric:
+/// The rate an edge needs: the larger of ceil(projected length / shadingRate) and the segments
+/// that keep each within `flatness` of the curve, clamped to [1, maxRate], with the length and
+/// the bend measured along the polyline `raster` (points at parameters j/(n−1)). Symmetric:
 /// reversing `raster` gives the same rate. A polyline with a point behind the eye gets maxRate;
 /// a collapsed edge gets 1.
 int EdgeRate(std::span<const glm::dvec3> raster, const DiceOptions& options);

@@ -92,7 +92,7 @@ struct RenderOptions {
   uint32_t seed = 0;                ///< seeds the sample jitter: same seed, same image
   std::string filter = "gaussian";  ///< an OpenImageIO Filter2D name
   float filterWidth = 0.0f;         ///< pixels; 0 means the filter's recommended width
-  double shadingRate = 1.0;         ///< target micropolygon edge length, pixels
+  double shadingRate = 4.0;         ///< longest micropolygon edge, pixels (see DiceOptions)
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
   int threads = 0;    ///< 0: all cores
   ShadeFrequency shade = ShadeFrequency::PerPixel;

@@ -14,7 +14,8 @@
 //   image:     width, height (≥ 1), spp (≥ 1), filter (an OpenImageIO Filter2D name),
 //              filter_width (≥ 0 pixels, 0 = the filter's own), seed (≥ 0), output (a path,
 //              kept as written: relative to the working directory, like -o)
-//   render:    shading_rate (> 0 pixels), tile_size (≥ 1), threads (≥ 0, 0 = all cores),
+//   render:    shading_rate (> 0 pixels: the longest micropolygon edge, default 4),
+//              tile_size (≥ 1), threads (≥ 0, 0 = all cores),
 //              normals (a NormalMethodName, the mesh modes' method), mesh_level (1..256 cells
 //              per patch edge), max_error (degrees ≥ 0, 0 = the largest visible; error mode),
 //              log_scale (bool; error mode)
