@@ -44,6 +44,7 @@ struct RenderArgs {
   std::string filter;
   std::optional<float> filterWidth;
   std::optional<double> shadingRate;
+  std::string shade;
   std::optional<uint32_t> seed;
   std::optional<int> threads;
   std::string normals;
@@ -137,6 +138,9 @@ int RunRender(const RenderArgs& args) {
   if (!args.filter.empty()) options.filter = args.filter;
   if (args.filterWidth) options.filterWidth = *args.filterWidth;
   if (args.shadingRate) options.shadingRate = *args.shadingRate;
+  if (!args.shade.empty())
+    options.shade =
+        args.shade == "per-sample" ? ShadeFrequency::PerSample : ShadeFrequency::PerPixel;
   if (args.seed) options.seed = *args.seed;
   if (args.threads) options.threads = *args.threads;
   if (!args.normals.empty()) options.meshNormals = *ParseNormalMethod(args.normals);  // CLI11
@@ -311,8 +315,15 @@ CommandRunner AddRenderCommand(CLI::App& app) {
                   "Filter width in pixels (default: the filter's recommended width)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--shading-rate", args->shadingRate,
-                  "Target micropolygon edge length in pixels (default 1)")
+                  "Longest micropolygon edge in pixels (default 4); edges are split further "
+                  "until they stay within 0.02 px of the surface's outline. Micropolygons decide "
+                  "visibility only: shading is at the exact (u,v) either way")
       ->check(CLI::Range(0.05, 64.0));
+  cmd->add_option("--shade", args->shade,
+                  "How often to light the exact-normal modes (phong, normals): per-pixel, once "
+                  "per pixel and visible patch at the mean (u,v) of its samples, or per-sample "
+                  "(default per-pixel; the mesh modes always shade per sample)")
+      ->check(CLI::IsMember({"per-pixel", "per-sample"}));
   cmd->add_option("--seed", args->seed, "Seed of the sample jitter (default 0)");
   cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
