@@ -35,7 +35,7 @@ glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed);
 /// index ((py − y0)·width + (px − x0))·spp + k.
 struct TileSamples {
   SampleRegion region;
-  std::vector<float> x, y;   ///< position relative to (region.x0, region.y0), pixels
+  std::vector<float> x, y;   ///< offset of the sample inside its pixel, in [0,1)² (SampleOffset)
   std::vector<float> depth;  ///< nearest depth so far (+∞ when empty)
   std::vector<uint32_t> id;  ///< caller's patch index (the tile's list), or kNoHit
   std::vector<float> u, v;   ///< patch parameters of the visible point

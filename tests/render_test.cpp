@@ -539,6 +539,31 @@ TEST(DicerTest, EdgeRateIsSymmetricAndCollapsedEdgesGetOne) {
   EXPECT_EQ(EdgeRate(line, opt), 11);
 }
 
+TEST(DicerTest, CurvedEdgesAreSplitUntilFlat) {
+  // A quarter circle of radius R = 100 px, sampled at 9 points as ChooseRates does. Its length
+  // (157 px) asks for 3 segments at shading rate 64, but a chord over an angle θ strays
+  // R·(1 − cos(θ/2)) from the arc, so staying within 0.02 px needs θ ≤ 0.04 rad: at least
+  // 40 segments over π/2. The estimate from second differences must find that (within one
+  // segment: it reads the chord polygon, not the arc), symmetric under reversal.
+  const double radius = 100.0, quarter = std::acos(-1.0) / 2.0;
+  std::vector<glm::dvec3> arc;
+  for (int j = 0; j <= 8; ++j) {
+    const double t = quarter * j / 8.0;
+    arc.push_back({500.0 + radius * std::cos(t), 300.0 + radius * std::sin(t), 10.0});
+  }
+  DiceOptions opt;
+  opt.shadingRate = 64.0;
+  opt.flatness = 0.02;
+  const int rate = EdgeRate(arc, opt);
+  EXPECT_GE(rate, 40);
+  EXPECT_LE(rate, 41);
+  EXPECT_LE(radius * (1.0 - std::cos(quarter / rate / 2.0)), opt.flatness);
+  const std::vector<glm::dvec3> reversed(arc.rbegin(), arc.rend());
+  EXPECT_EQ(EdgeRate(reversed, opt), rate);
+  opt.flatness = 0.0;  // off: the length alone
+  EXPECT_EQ(EdgeRate(arc, opt), 3);
+}
+
 TEST(DicerTest, NeighboursAgreeOnSharedEdgeRates) {
   // Torus and sphere grids: patch (i,j)'s u=1 edge (edge 1) is patch (i+1,j)'s u=0 edge
   // (edge 3), and its v=1 edge (edge 2) is patch (i,j+1)'s v=0 edge (edge 0). Both sides must
