@@ -17,6 +17,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -226,6 +227,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   image.rgba.assign(size_t(width) * height * 4, 0.0f);
   const AovSetup aovSetup = MakeAovSetup(scene, options, setup, &image);
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
+  std::atomic<int> tilesDone{0};
   const Clock::time_point tTiles = Clock::now();
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const auto& range) {
@@ -260,6 +262,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
+        if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
       }
     });
   });

@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -105,6 +106,9 @@ struct RenderOptions {
   double maxErrorDegrees = 0.0;
   bool errorLogScale = false;  ///< Error mode: a logarithmic colour scale (3 decades)
   bool errorColorBar = true;   ///< Error mode: draw the labelled colour bar into the image
+  /// Called after each finished tile with (tiles done, tiles in all), from the worker threads
+  /// (at the same time from several: it must be thread-safe, and quick). Empty: not called.
+  std::function<void(int done, int total)> progress{};
   /// AOVs to compute (Image::aovChannels), in this order; empty: none.
   std::vector<Aov> aovs{};
 };

@@ -6,6 +6,7 @@ target_sources(patchlight PRIVATE
   cli_eval.cpp
   cli_info.cpp
   cli_model.cpp
+  progress_bar.cpp
 )
 # patchlight study: normal-accuracy studies.
 target_sources(patchlight PRIVATE cli_study.cpp)

@@ -5,6 +5,7 @@
 // light are placed relative to that camera.
 #include "samples/cli.h"
 #include "samples/cli_model.h"
+#include "samples/progress_bar.h"
 
 #include "render/aov.h"
 #include "render/camera.h"
@@ -228,7 +229,11 @@ int RunRender(const RenderArgs& args) {
   }
 
   RenderStats stats;
+  // A bar on stderr for renders over a second, when it is a terminal and not --quiet.
+  ProgressBar progress("rendering", !args.quiet && ProgressBar::StderrIsTerminal());
+  options.progress = [&progress](int done, int total) { progress.Update(done, total); };
   Image image = Render(scene, options, &error, &stats);
+  progress.Finish();
   if (image.width == 0) return Fail(error);
   // The settings go into the file; the camera is the one the render used (Render frames the
   // scene the same way when asked to: same points, same aspect).
