@@ -85,16 +85,17 @@ int SampleSlots(int spp) {
 
 // One output pixel of a separable filter: Σw, Σw·α, Σw·c over the (2m+1)² sample pixels
 // around it, each sample's weight the product of its two 1-D factors toward this pixel.
-void ResolveSeparablePixel(const FilmScratch& sc, int rowSlots, int slots, int taps, int qx0,
+void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, int taps, int qx0,
                            int qy0, float* out) {
   float w[kLanes] = {}, a[kLanes] = {}, r[kLanes] = {}, g[kLanes] = {}, b[kLanes] = {};
   for (int ey = 0; ey < taps; ++ey) {
     for (int ex = 0; ex < taps; ++ex) {
-      // The sample pixel at offset (ex − m, ey − m) from this one: its weights toward this
-      // pixel are in planes ex and ey (see ResolvePixels).
-      const size_t base = size_t(qy0 + ey) * rowSlots + size_t(qx0 + ex) * slots;
-      const float* wx = &sc.wx[size_t(ex) * sc.planeSize + base];
-      const float* wy = &sc.wy[size_t(ey) * sc.planeSize + base];
+      // The sample pixel q at offset (ex − m, ey − m) from this one: its samples' weights
+      // toward this pixel are its taps ex and ey (see ResolvePixels for the layout).
+      const size_t q = size_t(qy0 + ey) * regionWidth + size_t(qx0 + ex);
+      const size_t base = q * slots;
+      const float* wx = &sc.wx[(q * taps + ex) * slots];
+      const float* wy = &sc.wy[(q * taps + ey) * slots];
       const float* hit = &sc.alpha[base];
       const float* cr = &sc.red[base];
       const float* cg = &sc.green[base];
@@ -140,12 +141,13 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
   const int spp = r.SamplesPerPixel();
   const int m = filter.Margin();
   const int taps = 2 * m + 1;
-  const size_t n = samples.id.size();
 
   // Which sample pixels have any hit: pixels with none in reach are background (0).
-  sc.pixelHit.assign(size_t(r.width) * r.height, 0);
-  for (size_t k = 0; k < n; ++k)
-    if (samples.id[k] != kNoHit) sc.pixelHit[k / spp] = 1;
+  const size_t samplePixels = size_t(r.width) * r.height;
+  sc.pixelHit.assign(samplePixels, 0);
+  for (size_t q = 0, k = 0; q < samplePixels; ++q)
+    for (int s = 0; s < spp; ++s, ++k)
+      if (samples.id[k] != kNoHit) sc.pixelHit[q] = 1;
   auto background = [&](int px, int py) {
     for (int qy = py - m; qy <= py + m; ++qy)
       for (int qx = px - m; qx <= px + m; ++qx)
@@ -156,35 +158,39 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
   if (filter.Separable()) {
     // A sample in the sample pixel e ∈ [−m, m] pixels right of (below) an output pixel lies
     // e − ½ + offset from that pixel's centre: its weight factor X(e − ½ + offset) is stored
-    // in plane e + m. The offsets are exact small numbers, so the
-    // weights do not depend on the tile. Colour is 0 for background samples (ShadeSamples),
-    // alpha is 1 for hits.
+    // in plane e + m (FilterTable::TapsX). The weights depend on the offsets only, not on the
+    // tile. Colour is 0 for background samples (ShadeSamples), alpha is 1 for hits.
+    // Layout: sample pixel q's slots s (its samples, then padding) at q·slots + s for
+    // alpha and colour; its tap e of slot s at (q·taps + e)·slots + s for the weights, so
+    // both the setup's writes and the resolve's reads stay within the pixel's own block.
     const int slots = SampleSlots(spp);
-    const int rowSlots = r.width * slots;
-    sc.planeSize = size_t(r.height) * rowSlots;
-    sc.wx.assign(sc.planeSize * taps, 0.0f);
-    sc.wy.assign(sc.planeSize * taps, 0.0f);
-    sc.alpha.resize(sc.planeSize);
-    sc.red.resize(sc.planeSize);
-    sc.green.resize(sc.planeSize);
-    sc.blue.resize(sc.planeSize);
-    for (size_t q = 0, k = 0; q < size_t(r.width) * r.height; ++q) {
+    const size_t totalSlots = samplePixels * slots;
+    sc.wx.assign(totalSlots * taps, 0.0f);
+    sc.wy.assign(totalSlots * taps, 0.0f);
+    sc.alpha.resize(totalSlots);
+    sc.red.resize(totalSlots);
+    sc.green.resize(totalSlots);
+    sc.blue.resize(totalSlots);
+    float* const wx = sc.wx.data();
+    float* const wy = sc.wy.data();
+    float* const alpha = sc.alpha.data();
+    float* const red = sc.red.data();
+    float* const green = sc.green.data();
+    float* const blue = sc.blue.data();
+    for (size_t q = 0, k = 0; q < samplePixels; ++q) {
       for (int s = 0; s < slots; ++s) {
         const size_t slot = q * slots + s;
-        if (s >= spp) {
-          sc.alpha[slot] = sc.red[slot] = sc.green[slot] = sc.blue[slot] = 0.0f;
+        if (s >= spp) {  // padding: weight 0 (wx, wy were cleared), nothing to add
+          alpha[slot] = red[slot] = green[slot] = blue[slot] = 0.0f;
           continue;
         }
-        for (int e = -m; e <= m; ++e) {
-          sc.wx[size_t(e + m) * sc.planeSize + slot] =
-              filter.WeightX(float(e) - 0.5f + samples.x[k]);
-          sc.wy[size_t(e + m) * sc.planeSize + slot] =
-              filter.WeightY(float(e) - 0.5f + samples.y[k]);
-        }
-        sc.alpha[slot] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
-        sc.red[slot] = colour[k].x;
-        sc.green[slot] = colour[k].y;
-        sc.blue[slot] = colour[k].z;
+        const size_t tap0 = q * taps * slots + s;
+        filter.TapsX(samples.x[k], wx + tap0, size_t(slots));
+        filter.TapsY(samples.y[k], wy + tap0, size_t(slots));
+        alpha[slot] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
+        red[slot] = colour[k].x;
+        green[slot] = colour[k].y;
+        blue[slot] = colour[k].z;
         ++k;
       }
     }
@@ -195,7 +201,7 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
           out[0] = out[1] = out[2] = out[3] = 0.0f;
           continue;
         }
-        ResolveSeparablePixel(sc, rowSlots, slots, taps, px - m - r.x0, py - m - r.y0, out);
+        ResolveSeparablePixel(sc, r.width, slots, taps, px - m - r.x0, py - m - r.y0, out);
       }
     }
     return;

@@ -10,6 +10,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ class FilterTable {
   /// The 1-D factors of a separable filter; 0 outside (−radius, radius).
   float WeightX(float dx) const { return Lookup1D(xTable_, dx); }
   float WeightY(float dy) const { return Lookup1D(yTable_, dy); }
+  /// A separable filter's 1-D factors for a sample at `offset` ∈ [0,1) inside its pixel:
+  /// out[(e + Margin())·stride] = X(e − ½ + offset), its weight toward the pixel e whole pixels
+  /// before its own (left or above), e = −Margin()..Margin(). One table lookup per tap.
+  void TapsX(float offset, float* out, size_t stride) const { Taps(xTable_, offset, out, stride); }
+  void TapsY(float offset, float* out, size_t stride) const { Taps(yTable_, offset, out, stride); }
   /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
   int Margin() const { return margin_; }
   /// The (unnormalized) weight at offset (dx, dy) pixels from a pixel centre; 0 outside.
@@ -46,6 +52,17 @@ class FilterTable {
     if (!(f >= 0.0f && f < float(t.size()))) return 0.0f;
     return t[size_t(int(f))];
   }
+  // Consecutive taps are one pixel, kCells1DPerPixel cells, apart: the first cell index is
+  // computed once and the others follow by integer steps.
+  void Taps(const std::vector<float>& t, float offset, float* out, size_t stride) const {
+    const float f = (offset - 0.5f - float(margin_) + radius_) * kCells1DPerPixel;
+    const int first = int(std::floor(f));
+    const int size = int(t.size());
+    for (int e = 0; e <= 2 * margin_; ++e) {
+      const int i = first + e * kCells1DPerPixel;
+      out[size_t(e) * stride] = i >= 0 && i < size ? t[size_t(i)] : 0.0f;
+    }
+  }
   bool separable_ = false;
   std::vector<float> xTable_, yTable_;
   float radius_ = 0.5f;
@@ -56,10 +73,9 @@ class FilterTable {
 
 /// Reusable per-thread buffers of the resolve.
 struct FilmScratch {
-  /// Separable filters: each sample's 1-D weights, one plane of planeSize slots per tap, and
-  /// its coverage and colour, in slots padded per sample pixel to whole vector lanes.
+  /// Separable filters: each sample's 1-D weights per tap, and its coverage and colour, in
+  /// slots padded per sample pixel to whole vector lanes (film.cpp has the layout).
   std::vector<float> wx, wy, alpha, red, green, blue;
-  size_t planeSize = 0;
   std::vector<uint8_t> pixelHit;  ///< per sample pixel: any sample hit
 };
 

@@ -243,9 +243,15 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         region.height = (y1 - y0) + 2 * margin;
         region.strata = strata;
 
+        const std::vector<uint32_t>& bin = bins[t];
+        // No patch reaches this tile: its pixels stay background (0), unless AOVs need their
+        // no-hit values written.
+        if (bin.empty() && options.aovs.empty()) {
+          if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
+          continue;
+        }
         const Clock::time_point a = Clock::now();
         ws.samples.Reset(region, options.seed);
-        const std::vector<uint32_t>& bin = bins[t];
         ws.patches.clear();
         for (uint32_t k = 0; k < bin.size(); ++k) {
           ws.patches.push_back(&diced[bin[k]]);
