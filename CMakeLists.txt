@@ -9,6 +9,8 @@ endif()
 option(PATCHLIGHT_BUILD_TESTS "Build the unit tests" ON)
 option(PATCHLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark suite in bench/" ON)
 option(PATCHLIGHT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+# Off by default so binaries run on any x86-64; on for a build that stays on this machine.
+option(PATCHLIGHT_NATIVE "Optimize for this machine's CPU (-O3 -march=native)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -31,6 +33,12 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 # --- warnings: one INTERFACE target every patchlight target links ---------------------------
 add_library(patchlight_warnings INTERFACE)
 target_compile_options(patchlight_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# PATCHLIGHT_NATIVE: the vector units of this CPU (AVX2/AVX-512 where present) for every
+# target; the portable default is the compiler's baseline x86-64 (SSE2).
+if(PATCHLIGHT_NATIVE)
+  add_compile_options(-O3 -march=native)
+endif()
 
 # Includes are rooted at the repository root: #include "surfaces/bezier_patch.h".
 add_library(patchlight_root INTERFACE)
