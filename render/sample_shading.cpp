@@ -262,6 +262,11 @@ bool ModeShadesMesh(RenderMode mode) {
          mode == RenderMode::Facet || mode == RenderMode::Error;
 }
 
+bool ShadesPerPixel(RenderMode mode, ShadeFrequency shade) {
+  return shade == ShadeFrequency::PerPixel &&
+         (mode == RenderMode::Phong || mode == RenderMode::Normals);
+}
+
 int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* const> patches,
                      const ShadingSetup& setup, ShadingScratch& sc, std::vector<glm::vec3>& colour,
                      int x0, int y0, int x1, int y1, float* minDepth, float* maxDepth) {
@@ -287,11 +292,7 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
   const bool needsGeometry = mode == RenderMode::Phong || mode == RenderMode::Normals ||
                              mode == RenderMode::PhongMesh || mode == RenderMode::Facet ||
                              mode == RenderMode::Error;
-  // Per-pixel shading only where the shading is smooth inside a patch: the exact-normal modes.
-  // The mesh modes keep per-sample shading (facet and mesh edges fall inside pixels, and the
-  // error map is a measurement).
-  const bool perPixel = setup.shade == ShadeFrequency::PerPixel &&
-                        (mode == RenderMode::Phong || mode == RenderMode::Normals);
+  const bool perPixel = ShadesPerPixel(mode, setup.shade);
   const int spp = samples.region.SamplesPerPixel();
 
   for (size_t p = 0; p < numPatches; ++p) {

@@ -85,6 +85,12 @@ bool ShadingModeSupported(RenderMode mode, std::string* error);
 /// Facet, Gouraud, mesh Phong and Error shade from the objects' NormalMeshes.
 bool ModeShadesMesh(RenderMode mode);
 
+/// True when the pass shades once per pixel and visible patch: `shade` asks for it and the
+/// mode lights with the exact normal (phong, normals), whose shading is smooth inside a patch.
+/// The mesh modes stay per sample: facet and mesh edges fall inside pixels, and the error map
+/// is a measurement.
+bool ShadesPerPixel(RenderMode mode, ShadeFrequency shade);
+
 /// Reusable per-thread buffers (no allocation per sample).
 struct ShadingScratch {
   std::vector<uint32_t> start, cursor, order;
