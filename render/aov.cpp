@@ -51,27 +51,6 @@ bool Finite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-// The error mode's mesh normal at a looked-up point, object space: the face normal for the
-// `face` method, else the barycentric blend of the vertex normals, renormalized, falling back
-// to the face normal where the blend vanishes (the same rule as the shading pass,
-// render/sample_shading.cpp, so the AOV holds the angle the heat map shows).
-glm::dvec3 MeshNormal(const ShadingMesh& sm, const MeshPoint& mp) {
-  const NormalMesh& m = sm.mesh;
-  if (m.method == NormalMethod::Face || m.vertexNormals.empty()) return mp.faceNormal;
-  const glm::dvec3 n = mp.barycentric[0] * m.vertexNormals[mp.vertex[0]] +
-                       mp.barycentric[1] * m.vertexNormals[mp.vertex[1]] +
-                       mp.barycentric[2] * m.vertexNormals[mp.vertex[2]];
-  const double len = glm::length(n);
-  return len > 0.0 && std::isfinite(len) ? n / len : mp.faceNormal;
-}
-
-// Angle between two directions, degrees: atan2(|a×b|, a·b) (acos loses small angles);
-// 0 if either is zero.
-double AngleDegrees(const glm::dvec3& a, const glm::dvec3& b) {
-  if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0)) return 0.0;
-  return glm::degrees(std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)));
-}
-
 }  // namespace
 
 std::span<const std::string_view> AovNames() {
@@ -294,7 +273,7 @@ void WriteTileAovs(const TileSamples& samples, std::span<const DicedPatch* const
             MeshPoint mp;
             if (defined && mesh && !mesh->mesh.positions.empty() &&
                 LookupMesh(*mesh, dp.patch, sc.uv[i], &mp))
-              angle = AngleDegrees(nm * MeshNormal(*mesh, mp), exact);
+              angle = ErrorAngleDegrees(nm * MeshNormalAt(*mesh, mp), exact);
             o[0] = std::isfinite(angle) ? float(angle) : 0.0f;
             break;
           }

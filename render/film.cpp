@@ -83,6 +83,19 @@ int SampleSlots(int spp) {
   return (spp + kLanes - 1) / kLanes * kLanes;
 }
 
+// Normalize by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1); a
+// negative-lobed filter whose weights cancel gives black.
+void WriteNormalized(float sumW, float sumA, glm::vec3 sumC, float* out) {
+  if (std::abs(sumW) > 1e-20f) {
+    out[0] = sumC.x / sumW;
+    out[1] = sumC.y / sumW;
+    out[2] = sumC.z / sumW;
+    out[3] = sumA / sumW;
+  } else {
+    out[0] = out[1] = out[2] = out[3] = 0.0f;
+  }
+}
+
 // One output pixel of a separable filter: Σw, Σw·α, Σw·c over the (2m+1)² sample pixels
 // around it, each sample's weight the product of its two 1-D factors toward this pixel.
 void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, int taps, int qx0,
@@ -120,16 +133,34 @@ void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, in
     sumG += g[l];
     sumB += b[l];
   }
-  // Normalize by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1);
-  // a negative-lobed filter whose weights cancel gives black.
-  if (std::abs(sumW) > 1e-20f) {
-    out[0] = sumR / sumW;
-    out[1] = sumG / sumW;
-    out[2] = sumB / sumW;
-    out[3] = sumA / sumW;
-  } else {
-    out[0] = out[1] = out[2] = out[3] = 0.0f;
+  WriteNormalized(sumW, sumA, glm::vec3(sumR, sumG, sumB), out);
+}
+
+// A non-separable filter (the 2-D table) over the (2m+1)² sample pixels around (px, py).
+void ResolveGeneralPixel(const TileSamples& samples, const std::vector<glm::vec3>& colour,
+                         const FilterTable& filter, int px, int py, float* out) {
+  const SampleRegion& r = samples.region;
+  const int spp = r.SamplesPerPixel();
+  const int m = filter.Margin();
+  float sumW = 0.0f, sumA = 0.0f;
+  glm::vec3 sumC(0.0f);
+  for (int qy = py - m; qy <= py + m; ++qy) {
+    // Offset of the sample pixel's origin from this pixel's centre.
+    const float ddy = float(qy - py) - 0.5f;
+    for (int qx = px - m; qx <= px + m; ++qx) {
+      const float ddx = float(qx - px) - 0.5f;
+      size_t k = (size_t(qy - r.y0) * r.width + size_t(qx - r.x0)) * spp;
+      for (int s = 0; s < spp; ++s, ++k) {
+        const float w = filter.Weight(ddx + samples.x[k], ddy + samples.y[k]);
+        // Branch-free: background samples weigh in Σw only (their colour is 0).
+        const float h = samples.id[k] != kNoHit ? w : 0.0f;
+        sumW += w;
+        sumA += h;
+        sumC += h * colour[k];
+      }
+    }
   }
+  WriteNormalized(sumW, sumA, sumC, out);
 }
 
 }  // namespace
@@ -155,15 +186,16 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
     return true;
   };
 
-  if (filter.Separable()) {
+  const bool separable = filter.Separable();
+  const int slots = SampleSlots(spp);
+  if (separable) {
     // A sample in the sample pixel e ∈ [−m, m] pixels right of (below) an output pixel lies
     // e − ½ + offset from that pixel's centre: its weight factor X(e − ½ + offset) is stored
-    // in plane e + m (FilterTable::TapsX). The weights depend on the offsets only, not on the
+    // as tap e + m (FilterTable::TapsX). The weights depend on the offsets only, not on the
     // tile. Colour is 0 for background samples (ShadeSamples), alpha is 1 for hits.
     // Layout: sample pixel q's slots s (its samples, then padding) at q·slots + s for
     // alpha and colour; its tap e of slot s at (q·taps + e)·slots + s for the weights, so
     // both the setup's writes and the resolve's reads stay within the pixel's own block.
-    const int slots = SampleSlots(spp);
     const size_t totalSlots = samplePixels * slots;
     sc.wx.assign(totalSlots * taps, 0.0f);
     sc.wy.assign(totalSlots * taps, 0.0f);
@@ -194,17 +226,6 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
         ++k;
       }
     }
-    for (int py = y0; py < y1; ++py) {
-      for (int px = x0; px < x1; ++px) {
-        float* out = image->Pixel(px, py);
-        if (background(px, py)) {
-          out[0] = out[1] = out[2] = out[3] = 0.0f;
-          continue;
-        }
-        ResolveSeparablePixel(sc, r.width, slots, taps, px - m - r.x0, py - m - r.y0, out);
-      }
-    }
-    return;
   }
 
   for (int py = y0; py < y1; ++py) {
@@ -212,33 +233,10 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
       float* out = image->Pixel(px, py);
       if (background(px, py)) {
         out[0] = out[1] = out[2] = out[3] = 0.0f;
-        continue;
-      }
-      float sumW = 0.0f, sumA = 0.0f;
-      glm::vec3 sumC(0.0f);
-      for (int qy = py - m; qy <= py + m; ++qy) {
-        // Offset of the sample pixel's origin from this pixel's centre.
-        const float ddy = float(qy - py) - 0.5f;
-        for (int qx = px - m; qx <= px + m; ++qx) {
-          const float ddx = float(qx - px) - 0.5f;
-          size_t k = (size_t(qy - r.y0) * r.width + size_t(qx - r.x0)) * spp;
-          for (int s = 0; s < spp; ++s, ++k) {
-            const float w = filter.Weight(ddx + samples.x[k], ddy + samples.y[k]);
-            // Branch-free: background samples weigh in Σw only (their colour is 0).
-            const float h = samples.id[k] != kNoHit ? w : 0.0f;
-            sumW += w;
-            sumA += h;
-            sumC += h * colour[k];
-          }
-        }
-      }
-      if (std::abs(sumW) > 1e-20f) {
-        out[0] = sumC.x / sumW;
-        out[1] = sumC.y / sumW;
-        out[2] = sumC.z / sumW;
-        out[3] = sumA / sumW;
+      } else if (separable) {
+        ResolveSeparablePixel(sc, r.width, slots, taps, px - m - r.x0, py - m - r.y0, out);
       } else {
-        out[0] = out[1] = out[2] = out[3] = 0.0f;
+        ResolveGeneralPixel(samples, colour, filter, px, py, out);
       }
     }
   }

@@ -95,25 +95,6 @@ glm::dvec3 NormalizeOr(const glm::dvec3& v, const glm::dvec3& fallback) {
   return len > 0.0 && std::isfinite(len) ? v / len : fallback;
 }
 
-// The mesh-derived normal at a looked-up point, object space: the face normal for `face`,
-// else the barycentric blend of the vertex normals, renormalized (phong-mesh); the face normal
-// where that blend vanishes, (0,0,0) if both do.
-glm::dvec3 MeshNormalAt(const ShadingMesh& sm, const MeshPoint& mp) {
-  const NormalMesh& m = sm.mesh;
-  if (m.method == NormalMethod::Face || m.vertexNormals.empty()) return mp.faceNormal;
-  const glm::dvec3 n = mp.barycentric[0] * m.vertexNormals[mp.vertex[0]] +
-                       mp.barycentric[1] * m.vertexNormals[mp.vertex[1]] +
-                       mp.barycentric[2] * m.vertexNormals[mp.vertex[2]];
-  return NormalizeOr(n, mp.faceNormal);
-}
-
-// Angle between two directions, degrees: atan2(|a×b|, a·b) resolves small angles (acos does
-// not). 0 if either is zero.
-double AngleDegrees(const glm::dvec3& a, const glm::dvec3& b) {
-  if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0)) return 0.0;
-  return glm::degrees(std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)));
-}
-
 // Each mesh vertex of object `o` lit for Gouraud: world position, the method's vertex normal
 // to world by the inverse transpose (the exact normal where the method gives none, V where
 // the surface has none either), flipped for flipNormals, turned toward the eye.
@@ -153,6 +134,25 @@ std::vector<std::int32_t> GridVertices(const NormalMesh& m) {
 }
 
 }  // namespace
+
+// The mesh-derived normal at a looked-up point, object space: the face normal for `face`,
+// else the barycentric blend of the vertex normals, renormalized (phong-mesh); the face normal
+// where that blend vanishes, (0,0,0) if both do.
+glm::dvec3 MeshNormalAt(const ShadingMesh& sm, const MeshPoint& mp) {
+  const NormalMesh& m = sm.mesh;
+  if (m.method == NormalMethod::Face || m.vertexNormals.empty()) return mp.faceNormal;
+  const glm::dvec3 n = mp.barycentric[0] * m.vertexNormals[mp.vertex[0]] +
+                       mp.barycentric[1] * m.vertexNormals[mp.vertex[1]] +
+                       mp.barycentric[2] * m.vertexNormals[mp.vertex[2]];
+  return NormalizeOr(n, mp.faceNormal);
+}
+
+// Angle between two directions, degrees: atan2(|a×b|, a·b) resolves small angles (acos does
+// not). 0 if either is zero.
+double ErrorAngleDegrees(const glm::dvec3& a, const glm::dvec3& b) {
+  if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0)) return 0.0;
+  return glm::degrees(std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)));
+}
 
 bool LookupMesh(const ShadingMesh& sm, int patch, glm::dvec2 uv, MeshPoint* out) {
   const NormalMesh& m = sm.mesh;
@@ -388,7 +388,7 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
         if (mode == RenderMode::Error) {
           // The error needs both normals; where either is missing the error is not defined
           // (measure zero) and reported as 0.
-          const float angle = defined ? float(AngleDegrees(meshN, exact)) : 0.0f;
+          const float angle = defined ? float(ErrorAngleDegrees(meshN, exact)) : 0.0f;
           colour[k] = glm::vec3(std::isfinite(angle) ? angle : 0.0f);
           continue;
         }

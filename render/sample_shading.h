@@ -61,6 +61,15 @@ struct MeshPoint {
 /// side of the diagonal (j,i)→(j+1,i+1)); triangle domains use NormalMesh::Locate.
 bool LookupMesh(const ShadingMesh& mesh, int patch, glm::dvec2 uv, MeshPoint* out);
 
+/// The mesh-derived normal at a looked-up point, object space: the face normal for the `face`
+/// method, else the barycentric blend of the vertex normals, renormalized; the face normal
+/// where that blend vanishes, (0,0,0) if both do.
+glm::dvec3 MeshNormalAt(const ShadingMesh& mesh, const MeshPoint& point);
+
+/// The error mode's angle between two directions, degrees: atan2(|a×b|, a·b) (acos cannot
+/// resolve small angles); 0 if either is zero (no error is defined there).
+double ErrorAngleDegrees(const glm::dvec3& a, const glm::dvec3& b);
+
 /// Everything the pass reads, prepared once per render; read-only (shared by threads).
 struct ShadingSetup {
   RenderMode mode = RenderMode::Phong;
