@@ -18,7 +18,9 @@ import argparse
 import math
 import os
 import re
+import shlex
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -105,8 +107,8 @@ def timed(cmd):
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--model", default=os.path.join(here, "..", "..", "shared", "data",
-                                                    "bezier", "teapot.bpt"))
+    ap.add_argument("--model", default=os.path.join(here, "..", "samples", "models",
+                                                    "teapot.bpt"))
     ap.add_argument("--patchlight", default=os.path.join(here, "..", "build", "release",
                                                          "patchlight"))
     ap.add_argument("--size", default="1920x1080")
@@ -114,6 +116,9 @@ def main():
     ap.add_argument("--install-povray", action="store_true",
                     help="apt-get install povray first (optional, needs root)")
     ap.add_argument("--keep", help="directory to keep the .pov file and both images in")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs of each renderer, interleaved; the medians are compared")
+    ap.add_argument("--show-commands", action="store_true", help="print both command lines")
     args = ap.parse_args()
 
     if args.install_povray and not shutil.which("povray"):
@@ -158,10 +163,21 @@ def main():
                "+H%d" % height, "+A0.0", "+AM1", "+R4", "+WT%d" % args.threads, "-D", "+FN",
                "-GA"]
 
-    pl_time, pl_rss, _ = timed(pl_cmd)
-    pov_time, pov_rss, _ = timed(pov_cmd)
+    if args.show_commands:
+        print(" ".join(shlex.quote(c) for c in pl_cmd))
+        print(" ".join(shlex.quote(c) for c in pov_cmd))
+    # Interleaved, so that a change in the machine's load hits both renderers alike.
+    pl_runs, pov_runs = [], []
+    for _ in range(max(1, args.repeat)):
+        pl_runs.append(timed(pl_cmd))
+        pov_runs.append(timed(pov_cmd))
+    pl_time = statistics.median(r[0] for r in pl_runs)
+    pl_rss = max(r[1] for r in pl_runs)
+    pov_time = statistics.median(r[0] for r in pov_runs)
+    pov_rss = max(r[1] for r in pov_runs)
     print("model %s, %s, 16 spp, %d threads, %d patches" % (os.path.basename(args.model),
                                                           args.size, args.threads, len(patches)))
+    print("runs of each: %d (wall: median, peak: max)" % len(pl_runs))
     print("patchlight  wall %7.2f s  peak %7.1f MB" % (pl_time, pl_rss))
     print("povray      wall %7.2f s  peak %7.1f MB" % (pov_time, pov_rss))
     print("ratio povray/patchlight %.2fx (target >= 20x)" % (pov_time / pl_time))
