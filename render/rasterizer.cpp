@@ -6,6 +6,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace patchlight {
 namespace {
 
@@ -32,6 +36,50 @@ inline float UnitFloat(uint32_t h) {
 // at most 2e-4 of a micropolygon.
 constexpr float kInsideSlack = 2e-4f;
 
+// The coverage test of one block of `count` ≤ 64 samples of a pixel: bit s is set when sample
+// s lies inside the micropolygon (barycentrics wA, wB, wC ≥ −slack) and nearer than the depth
+// stored there. The SSE2 path computes exactly the scalar path's products and sums (no fused
+// multiply-add), four samples per instruction, so both give the same bits.
+struct CoverageTest {
+  float bA, bB, cA, cB;  // wB = bA·dx + bB·dy, wC = cA·dx + cB·dy
+  float z0, dzB, dzC;    // z = z0 + wB·dzB + wC·dzC
+
+  bool Inside(float dx, float dy, float depth) const {
+    const float wB = bA * dx + bB * dy;
+    const float wC = cA * dx + cB * dy;
+    const float wA = 1.0f - wB - wC;
+    const float z = z0 + wB * dzB + wC * dzC;
+    return (wA >= -kInsideSlack) & (wB >= -kInsideSlack) & (wC >= -kInsideSlack) & (z < depth);
+  }
+
+  uint64_t Mask(float pdx, float pdy, const float* ox, const float* oy, const float* depth,
+                int count) const {
+    uint64_t mask = 0;
+    int s = 0;
+#if defined(__SSE2__)
+    const __m128 vbA = _mm_set1_ps(bA), vbB = _mm_set1_ps(bB);
+    const __m128 vcA = _mm_set1_ps(cA), vcB = _mm_set1_ps(cB);
+    const __m128 vz0 = _mm_set1_ps(z0), vdzB = _mm_set1_ps(dzB), vdzC = _mm_set1_ps(dzC);
+    const __m128 vpdx = _mm_set1_ps(pdx), vpdy = _mm_set1_ps(pdy);
+    const __m128 one = _mm_set1_ps(1.0f), slack = _mm_set1_ps(-kInsideSlack);
+    for (; s + 4 <= count; s += 4) {
+      const __m128 dx = _mm_add_ps(vpdx, _mm_loadu_ps(ox + s));
+      const __m128 dy = _mm_add_ps(vpdy, _mm_loadu_ps(oy + s));
+      const __m128 wB = _mm_add_ps(_mm_mul_ps(vbA, dx), _mm_mul_ps(vbB, dy));
+      const __m128 wC = _mm_add_ps(_mm_mul_ps(vcA, dx), _mm_mul_ps(vcB, dy));
+      const __m128 wA = _mm_sub_ps(_mm_sub_ps(one, wB), wC);
+      const __m128 z = _mm_add_ps(_mm_add_ps(vz0, _mm_mul_ps(wB, vdzB)), _mm_mul_ps(wC, vdzC));
+      const __m128 in =
+          _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(wA, slack), _mm_cmpge_ps(wB, slack)),
+                     _mm_and_ps(_mm_cmpge_ps(wC, slack), _mm_cmplt_ps(z, _mm_loadu_ps(depth + s))));
+      mask |= uint64_t(_mm_movemask_ps(in)) << s;
+    }
+#endif
+    for (; s < count; ++s) mask |= uint64_t(Inside(pdx + ox[s], pdy + oy[s], depth[s])) << s;
+    return mask;
+  }
+};
+
 }  // namespace
 
 // The pixel's part of the sample hash: (seed, px, py) mixed once per pixel.
@@ -55,7 +103,7 @@ glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed) {
   return OffsetFromPixelHash(PixelHash(px, py, seed), s, strata);
 }
 
-void TileSamples::Reset(const SampleRegion& r, uint32_t seed) {
+void TileSamples::Reset(const SampleRegion& r, uint32_t seed, bool keepTriangles) {
   region = r;
   const size_t n = r.NumSamples();
   x.resize(n);
@@ -64,9 +112,7 @@ void TileSamples::Reset(const SampleRegion& r, uint32_t seed) {
   id.assign(n, kNoHit);
   u.resize(n);
   v.resize(n);
-  tri.resize(n);
-  b1.resize(n);
-  b2.resize(n);
+  tri.resize(keepTriangles ? n : 0);
   const int spp = r.SamplesPerPixel();
   size_t k = 0;
   for (int j = 0; j < r.height; ++j) {
@@ -93,9 +139,7 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
   uint32_t* const sid = ts.id.data();
   float* const su = ts.u.data();
   float* const sv = ts.v.data();
-  uint32_t* const stri = ts.tri.data();
-  float* const sb1 = ts.b1.data();
-  float* const sb2 = ts.b2.data();
+  uint32_t* const stri = ts.tri.empty() ? nullptr : ts.tri.data();
 
   for (const MicropolygonChunk& c : patch.chunks) {
     if (c.x1 < fx0 || c.y1 < fy0 || c.x0 >= fx1 || c.y0 >= fy1) continue;
@@ -127,6 +171,7 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
       const float bA = cy * inv, bB = -cx * inv;
       const float cA = -by * inv, cB = bx * inv;
       const float dzB = B.z - A.z, dzC = C.z - A.z;
+      const CoverageTest cover{bA, bB, cA, cB, A.z, dzB, dzC};
       const float duB = B.u - A.u, duC = C.u - A.u;
       const float dvB = B.v - A.v, dvC = C.v - A.v;
       // Per pixel, the largest value each barycentric takes over the pixel's square: a linear
@@ -154,17 +199,7 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
           for (int s0 = 0; s0 < spp; s0 += 64) {
             const int count = std::min(64, spp - s0);
             const size_t kb = k + size_t(s0);
-            uint64_t mask = 0;
-            for (int s = 0; s < count; ++s) {
-              const float dx = pdx + ox[kb + s], dy = pdy + oy[kb + s];
-              const float wB = bA * dx + bB * dy;
-              const float wC = cA * dx + cB * dy;
-              const float wA = 1.0f - wB - wC;
-              const float z = A.z + wB * dzB + wC * dzC;
-              const bool in = (wA >= -kInsideSlack) & (wB >= -kInsideSlack) &
-                              (wC >= -kInsideSlack) & (z < sd[kb + s]);
-              mask |= uint64_t(in) << s;
-            }
+            uint64_t mask = cover.Mask(pdx, pdy, ox + kb, oy + kb, sd + kb, count);
             while (mask) {
               const int s = std::countr_zero(mask);
               mask &= mask - 1;
@@ -177,9 +212,7 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
               // The slack lets (u,v) stray a hair outside the domain; Evaluate clamps it back.
               su[q] = A.u + wB * duB + wC * duC;
               sv[q] = A.v + wB * dvB + wC * dvC;
-              stri[q] = t;
-              sb1[q] = wB;
-              sb2[q] = wC;
+              if (stri) stri[q] = t;
             }
           }
           k += spp;

@@ -39,14 +39,13 @@ struct TileSamples {
   std::vector<float> depth;  ///< nearest depth so far (+∞ when empty)
   std::vector<uint32_t> id;  ///< caller's patch index (the tile's list), or kNoHit
   std::vector<float> u, v;   ///< patch parameters of the visible point
-  /// The visible micropolygon (index into DicedPatch::triangles) and the sample's barycentric
-  /// weights of its 2nd and 3rd vertices, for the modes that shade the mesh (facet, Gouraud,
-  /// mesh-normal Phong, wireframe).
+  /// The visible micropolygon (index into DicedPatch::triangles), for the wireframe mode,
+  /// which draws the diced mesh; empty (and not written) unless Reset was asked to keep it.
   std::vector<uint32_t> tri;
-  std::vector<float> b1, b2;
 
   /// Sizes the buffers for `region` (reusing capacity), places the samples, clears the hits.
-  void Reset(const SampleRegion& region, uint32_t seed);
+  /// `keepTriangles`: also record each visible sample's micropolygon in `tri`.
+  void Reset(const SampleRegion& region, uint32_t seed, bool keepTriangles = false);
 };
 
 /// Rasterizes the micropolygons of `patch` that overlap the tile into `samples`, tagging hits

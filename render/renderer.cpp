@@ -247,7 +247,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
           continue;
         }
         const Clock::time_point a = Clock::now();
-        ws.samples.Reset(region, options.seed);
+        ws.samples.Reset(region, options.seed, options.mode == RenderMode::Wireframe);
         ws.patches.clear();
         for (uint32_t k = 0; k < bin.size(); ++k) {
           ws.patches.push_back(&diced[bin[k]]);
