@@ -185,6 +185,20 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
         if (sc.pixelHit[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)]) return false;
     return true;
   };
+  // Which output pixels are filtered (not background), and which sample pixels they read:
+  // those within m of a filtered pixel. Only those get weights and colours set up below.
+  const int outW = x1 - x0, outH = y1 - y0;
+  sc.filtered.assign(size_t(outW) * outH, 0);
+  sc.pixelUsed.assign(samplePixels, 0);
+  for (int py = y0; py < y1; ++py) {
+    for (int px = x0; px < x1; ++px) {
+      if (background(px, py)) continue;
+      sc.filtered[size_t(py - y0) * outW + (px - x0)] = 1;
+      for (int qy = py - m; qy <= py + m; ++qy)
+        for (int qx = px - m; qx <= px + m; ++qx)
+          sc.pixelUsed[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)] = 1;
+    }
+  }
 
   const bool separable = filter.Separable();
   const int slots = SampleSlots(spp);
@@ -197,8 +211,8 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
     // alpha and colour; its tap e of slot s at (q·taps + e)·slots + s for the weights, so
     // both the setup's writes and the resolve's reads stay within the pixel's own block.
     const size_t totalSlots = samplePixels * slots;
-    sc.wx.assign(totalSlots * taps, 0.0f);
-    sc.wy.assign(totalSlots * taps, 0.0f);
+    sc.wx.resize(totalSlots * taps);
+    sc.wy.resize(totalSlots * taps);
     sc.alpha.resize(totalSlots);
     sc.red.resize(totalSlots);
     sc.green.resize(totalSlots);
@@ -210,9 +224,15 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
     float* const green = sc.green.data();
     float* const blue = sc.blue.data();
     for (size_t q = 0, k = 0; q < samplePixels; ++q) {
+      if (!sc.pixelUsed[q]) {
+        k += size_t(spp);
+        continue;
+      }
       for (int s = 0; s < slots; ++s) {
         const size_t slot = q * slots + s;
-        if (s >= spp) {  // padding: weight 0 (wx, wy were cleared), nothing to add
+        if (s >= spp) {  // padding: weight 0, nothing to add
+          for (int e = 0; e < taps; ++e) wx[(q * taps + e) * slots + s] = 0.0f;
+          for (int e = 0; e < taps; ++e) wy[(q * taps + e) * slots + s] = 0.0f;
           alpha[slot] = red[slot] = green[slot] = blue[slot] = 0.0f;
           continue;
         }
@@ -231,7 +251,7 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
   for (int py = y0; py < y1; ++py) {
     for (int px = x0; px < x1; ++px) {
       float* out = image->Pixel(px, py);
-      if (background(px, py)) {
+      if (!sc.filtered[size_t(py - y0) * outW + (px - x0)]) {
         out[0] = out[1] = out[2] = out[3] = 0.0f;
       } else if (separable) {
         ResolveSeparablePixel(sc, r.width, slots, taps, px - m - r.x0, py - m - r.y0, out);

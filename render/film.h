@@ -76,7 +76,9 @@ struct FilmScratch {
   /// Separable filters: each sample's 1-D weights per tap, and its coverage and colour, in
   /// slots padded per sample pixel to whole vector lanes (film.cpp has the layout).
   std::vector<float> wx, wy, alpha, red, green, blue;
-  std::vector<uint8_t> pixelHit;  ///< per sample pixel: any sample hit
+  std::vector<uint8_t> pixelHit;   ///< per sample pixel: any sample hit
+  std::vector<uint8_t> pixelUsed;  ///< per sample pixel: read by a filtered output pixel
+  std::vector<uint8_t> filtered;   ///< per output pixel: not background (a hit within reach)
 };
 
 /// Resolves image pixels [x0,x1)×[y0,y1) from `samples` (whose region must cover them plus
