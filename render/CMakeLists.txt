@@ -23,6 +23,12 @@ target_sources(render PRIVATE
 target_sources(render PRIVATE
   aov.cpp
 )
+# Reconstruction filters: OpenImageIO 2.4's Filter2D family without OpenImageIO (issue 6:
+# the film no longer loads it). No FMA contraction, so values match Debian's baseline build.
+target_sources(render PRIVATE
+  filters.cpp
+)
+set_source_files_properties(filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
   PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb

@@ -1,7 +1,7 @@
-// The film: an OpenImageIO Filter2D tabulated once, and the per-tile resolve.
+// The film: a reconstruction filter (render/filters.h) tabulated once, and the per-tile resolve.
 #include "render/film.h"
 
-#include <OpenImageIO/filter.h>
+#include "render/filters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,35 +11,11 @@ namespace patchlight {
 
 bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
                          std::string* error) {
-  // The recommended width comes from OpenImageIO's own filter list, looked up by the name
-  // given or, for an alias ("catrom", "lanczos", "b-spline"), by the filter's own name.
-  auto recommended = [](const std::string& n) {
-    auto bare = [](std::string x) {
-      x.erase(std::remove(x.begin(), x.end(), '-'), x.end());
-      return x;
-    };
-    for (int i = 0; i < OIIO::Filter2D::num_filters(); ++i) {
-      OIIO::FilterDesc d;
-      OIIO::Filter2D::get_filterdesc(i, &d);
-      if (bare(n) == bare(d.name)) return d.width;
-    }
-    return 0.0f;
-  };
-  using FilterPtr = std::unique_ptr<OIIO::Filter2D, void (*)(OIIO::Filter2D*)>;
-  FilterPtr probe(OIIO::Filter2D::create(name, 1.0f, 1.0f), &OIIO::Filter2D::destroy);
-  if (!probe) {
-    if (error) *error = "unknown reconstruction filter '" + name + "'";
-    return false;
-  }
-  float w = width;
-  if (!(w > 0.0f)) w = recommended(name);
-  if (!(w > 0.0f)) w = recommended(probe->name());
-  if (!(w > 0.0f)) w = 3.0f;
-  FilterPtr f(OIIO::Filter2D::create(name, w, w), &OIIO::Filter2D::destroy);
-  if (!f) {
-    if (error) *error = "unknown reconstruction filter '" + name + "'";
-    return false;
-  }
+  // patchlight's own filters (OpenImageIO 2.4's Filter2D family, same values), at the width
+  // given or, when it is ≤ 0, the filter's recommended one.
+  ReconstructionFilter f;
+  if (!ReconstructionFilter::Create(name, width, &f, error)) return false;
+  const float w = f.Width();
   FilterTable t;
   t.radius_ = 0.5f * w;
   t.margin_ = std::max(0, int(std::ceil(t.radius_ - 0.5f)));
@@ -50,20 +26,20 @@ bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
     for (int i = 0; i < t.size_; ++i) {
       const float dx = (i + 0.5f) / kCellsPerPixel - t.radius_;
       const float dy = (j + 0.5f) / kCellsPerPixel - t.radius_;
-      const float value = (*f)(dx, dy);
+      const float value = f(dx, dy);
       t.table_[size_t(j) * t.size_ + i] = std::isfinite(value) ? value : 0.0f;
     }
   }
   // Separable filters also get fine 1-D tables: the resolve then multiplies two factors per
   // sample instead of indexing a 2-D table.
-  t.separable_ = f->separable();
+  t.separable_ = f.Separable();
   if (t.separable_) {
     const int n = std::max(1, int(std::ceil(2.0f * t.radius_ * kCells1DPerPixel)));
     t.xTable_.resize(n);
     t.yTable_.resize(n);
     for (int i = 0; i < n; ++i) {
       const float d = (i + 0.5f) / kCells1DPerPixel - t.radius_;
-      const float wx = f->xfilt(d), wy = f->yfilt(d);
+      const float wx = f.X(d), wy = f.Y(d);
       t.xTable_[i] = std::isfinite(wx) ? wx : 0.0f;
       t.yTable_[i] = std::isfinite(wy) ? wy : 0.0f;
     }

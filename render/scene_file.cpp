@@ -5,6 +5,7 @@
 
 #include "render/scene_file.h"
 
+#include "render/filters.h"
 #include "shading/materials.h"
 
 #include <glm/geometric.hpp>
@@ -35,14 +36,6 @@ constexpr std::array<RenderMode, 11> kModes = {
     RenderMode::Phong, RenderMode::PhongMesh, RenderMode::Gouraud, RenderMode::Facet,
     RenderMode::Flat,  RenderMode::Wireframe, RenderMode::Normals, RenderMode::UV,
     RenderMode::Depth, RenderMode::Patch,     RenderMode::Error};
-
-// OpenImageIO 2.4 Filter2D names, aliases included (src/libutil/filter.cpp). Kept as a list so
-// this file need not include OpenImageIO (only image and film code talk to it).
-constexpr std::array<std::string_view, 20> kFilterNames = {
-    "box",           "triangle",        "gaussian", "sharp-gaussian", "catmull-rom",
-    "catrom",        "blackman-harris", "sinc",     "lanczos3",       "lanczos",
-    "nuke-lanczos6", "radial-lanczos3", "mitchell", "bspline",        "b-spline",
-    "disk",          "cubic",           "keys",     "simon",          "rifman"};
 
 // Subdivision schemes an object may name; the same three the model loader accepts.
 constexpr std::array<std::string_view, 3> kSchemes = {"catmark", "loop", "bilinear"};
@@ -291,9 +284,9 @@ bool Reader::ReadImage(const Json& j, SceneFile* s) {
     return false;
   if (j.contains("filter")) {
     if (!String(j["filter"], "/image/filter", &o.filter)) return false;
-    if (!Contains(kFilterNames, o.filter))
+    if (!FindReconstructionFilter(o.filter))
       return Fail("/image/filter", "unknown filter \"" + o.filter + "\" (expected one of " +
-                                       JoinNames(kFilterNames) + ")");
+                                       JoinNames(ReconstructionFilterNames()) + ")");
     g.filter = true;
   }
   if (j.contains("filter_width") &&
@@ -825,7 +818,7 @@ std::string_view RenderModeName(RenderMode mode) {
 }
 
 std::span<const std::string_view> FilterNames() {
-  return kFilterNames;
+  return ReconstructionFilterNames();
 }
 
 }  // namespace patchlight

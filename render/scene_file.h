@@ -11,7 +11,7 @@
 // keys are errors (a misspelt key must not be silently ignored). Nothing here throws.
 //
 // Keys (angles in degrees, colours linear RGB):
-//   image:     width, height (≥ 1), spp (≥ 1), filter (an OpenImageIO Filter2D name),
+//   image:     width, height (≥ 1), spp (≥ 1), filter (a ReconstructionFilters() name),
 //              filter_width (≥ 0 pixels, 0 = the filter's own), seed (≥ 0), output (a path,
 //              kept as written: relative to the working directory, like -o)
 //   render:    shading_rate (> 0 pixels: the longest micropolygon edge, default 4),
@@ -127,7 +127,8 @@ std::span<const std::string_view> RenderModeNames();
 /// The name of `mode`.
 std::string_view RenderModeName(RenderMode mode);
 
-/// The reconstruction filter names a scene or --filter may give (OpenImageIO 2.4's Filter2D).
+/// The reconstruction filter names a scene or --filter may give: ReconstructionFilterNames()
+/// of render/filters.h (OpenImageIO 2.4's Filter2D names, aliases included).
 std::span<const std::string_view> FilterNames();
 
 }  // namespace patchlight

@@ -74,6 +74,11 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
                    $<TARGET_FILE:patchlight>)
 endif()
+# Reconstruction filters against OpenImageIO's Filter2D (issue 6).
+target_sources(unit_tests PRIVATE
+  filters_test.cpp
+)
+target_link_libraries(unit_tests PRIVATE PkgConfig::OpenImageIO)  # the oracle: its Filter2D
 # Render modes, the illumination model through the renderer, and the error heat map.
 target_sources(unit_tests PRIVATE
   modes_test.cpp
