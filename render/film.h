@@ -1,8 +1,8 @@
-// patchlight — render: the film. A reconstruction filter (an OpenImageIO Filter2D, tabulated
-// once per render so the per-sample loop makes no virtual calls) turns a tile's samples into
+// patchlight — render: the film. A reconstruction filter (render/filters.h, OpenImageIO's
+// Filter2D family with the same values; tabulated once per render) turns a tile's samples into
 // its pixels: pixel = Σ w·c / Σ w over the samples within the filter radius of its centre,
 // premultiplied, alpha = Σ w·coverage / Σ w (the weights are normalized by their sum here;
-// OpenImageIO's are not).
+// the filters' own are not).
 #pragma once
 
 #include "render/rasterizer.h"
@@ -20,12 +20,12 @@ namespace patchlight {
 /// A filter tabulated over [−radius, radius]², read-only once built (shareable by threads).
 class FilterTable {
  public:
-  /// Builds the table of OpenImageIO filter `name` of width `width` pixels (≤ 0: the filter's
-  /// recommended width). False with a one-line message for an unknown name.
+  /// Builds the table of filter `name` (a ReconstructionFilters() name) of width `width` pixels
+  /// (≤ 0: the filter's recommended width). False with a one-line message for an unknown name.
   static bool Create(const std::string& name, float width, FilterTable* out, std::string* error);
 
   float Radius() const { return radius_; }
-  /// True when Weight(dx, dy) = WeightX(dx)·WeightY(dy) (OpenImageIO's separable filters).
+  /// True when Weight(dx, dy) = WeightX(dx)·WeightY(dy) (the separable filters).
   bool Separable() const { return separable_; }
   /// The 1-D factors of a separable filter; 0 outside (−radius, radius).
   float WeightX(float dx) const { return Lookup1D(xTable_, dx); }

@@ -58,7 +58,8 @@ std::span<const std::string_view> ReconstructionFilterNames();
 /// The entry called `name` (exact, case-sensitive), or nullptr.
 const FilterInfo* FindReconstructionFilter(std::string_view name);
 
-/// A reconstruction filter of a given width, evaluated at offsets from its centre.
+/// A reconstruction filter of a given width, evaluated at offsets from its centre. Made by
+/// Create (a default-constructed one has no formula and must not be evaluated).
 class ReconstructionFilter {
  public:
   /// Filter `name` of width `width` pixels (≤ 0 or NaN: its recommended width). False with
