@@ -23,8 +23,27 @@
 #include <limits>
 #include <sstream>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace patchlight {
 namespace {
+
+// Asks the kernel to back [data, data + bytes) with 2 MB pages where it can (transparent huge
+// pages, Linux). The float image of a 1920x1080 render is 33 MB: 8,100 first-touch page faults
+// with 4 KB pages, ~0.05 s on a virtual machine, against 16 with huge pages. Only a hint.
+void AdviseHugePages(void* data, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -220,6 +239,8 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   Image image;
   image.width = width;
   image.height = height;
+  image.rgba.reserve(size_t(width) * height * 4);
+  AdviseHugePages(image.rgba.data(), image.rgba.capacity() * sizeof(float));
   image.rgba.assign(size_t(width) * height * 4, 0.0f);
   const AovSetup aovSetup = MakeAovSetup(scene, options, setup, &image);
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
