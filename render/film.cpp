@@ -204,17 +204,20 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
         k += size_t(spp);
         continue;
       }
+      const size_t tap0 = q * taps * slots;
+      for (int s0 = 0; s0 < spp; s0 += 64) {
+        const int count = std::min(64, spp - s0);
+        filter.TapsX(&samples.x[k + s0], count, wx + tap0 + s0, size_t(slots));
+        filter.TapsY(&samples.y[k + s0], count, wy + tap0 + s0, size_t(slots));
+      }
       for (int s = 0; s < slots; ++s) {
         const size_t slot = q * slots + s;
         if (s >= spp) {  // padding: weight 0, nothing to add
-          for (int e = 0; e < taps; ++e) wx[(q * taps + e) * slots + s] = 0.0f;
-          for (int e = 0; e < taps; ++e) wy[(q * taps + e) * slots + s] = 0.0f;
+          for (int e = 0; e < taps; ++e) wx[tap0 + size_t(e) * slots + s] = 0.0f;
+          for (int e = 0; e < taps; ++e) wy[tap0 + size_t(e) * slots + s] = 0.0f;
           alpha[slot] = red[slot] = green[slot] = blue[slot] = 0.0f;
           continue;
         }
-        const size_t tap0 = q * taps * slots + s;
-        filter.TapsX(samples.x[k], wx + tap0, size_t(slots));
-        filter.TapsY(samples.y[k], wy + tap0, size_t(slots));
         alpha[slot] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
         red[slot] = colour[k].x;
         green[slot] = colour[k].y;

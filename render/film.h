@@ -33,8 +33,19 @@ class FilterTable {
   /// A separable filter's 1-D factors for a sample at `offset` ∈ [0,1) inside its pixel:
   /// out[(e + Margin())·stride] = X(e − ½ + offset), its weight toward the pixel e whole pixels
   /// before its own (left or above), e = −Margin()..Margin(). One table lookup per tap.
-  void TapsX(float offset, float* out, size_t stride) const { Taps(xTable_, offset, out, stride); }
-  void TapsY(float offset, float* out, size_t stride) const { Taps(yTable_, offset, out, stride); }
+  void TapsX(float offset, float* out, size_t stride) const {
+    Taps(xTable_, &offset, 1, out, stride);
+  }
+  void TapsY(float offset, float* out, size_t stride) const {
+    Taps(yTable_, &offset, 1, out, stride);
+  }
+  /// The taps of `count` ≤ 64 samples at once: out[e·stride + s] is tap e of sample s.
+  void TapsX(const float* offsets, int count, float* out, size_t stride) const {
+    Taps(xTable_, offsets, count, out, stride);
+  }
+  void TapsY(const float* offsets, int count, float* out, size_t stride) const {
+    Taps(yTable_, offsets, count, out, stride);
+  }
   /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
   int Margin() const { return margin_; }
   /// The (unnormalized) weight at offset (dx, dy) pixels from a pixel centre; 0 outside.
@@ -54,13 +65,24 @@ class FilterTable {
   }
   // Consecutive taps are one pixel, kCells1DPerPixel cells, apart: the first cell index is
   // computed once and the others follow by integer steps.
-  void Taps(const std::vector<float>& t, float offset, float* out, size_t stride) const {
-    const float f = (offset - 0.5f - float(margin_) + radius_) * kCells1DPerPixel;
-    const int first = int(std::floor(f));
+  // floor(f) without a libm call or SSE4.1's roundss: truncate, then step down for negative
+  // non-integers (f is within a few thousand of 0 here, far inside int's range).
+  static int Floor(float f) {
+    const int i = int(f);
+    return i - int(f < float(i));
+  }
+  void Taps(const std::vector<float>& t, const float* offsets, int count, float* out,
+            size_t stride) const {
+    const float shift = -0.5f - float(margin_) + radius_;
+    int first[64];
+    for (int s = 0; s < count; ++s) first[s] = Floor((offsets[s] + shift) * kCells1DPerPixel);
     const int size = int(t.size());
     for (int e = 0; e <= 2 * margin_; ++e) {
-      const int i = first + e * kCells1DPerPixel;
-      out[size_t(e) * stride] = i >= 0 && i < size ? t[size_t(i)] : 0.0f;
+      float* row = out + size_t(e) * stride;
+      for (int s = 0; s < count; ++s) {
+        const int i = first[s] + e * kCells1DPerPixel;
+        row[s] = i >= 0 && i < size ? t[size_t(i)] : 0.0f;
+      }
     }
   }
   bool separable_ = false;
