@@ -91,7 +91,7 @@ struct RenderOptions {
   int height = 1080;
   int samplesPerPixel = 16;         ///< rounded to a square number of strata
   uint32_t seed = 0;                ///< seeds the sample jitter: same seed, same image
-  std::string filter = "gaussian";  ///< an OpenImageIO Filter2D name
+  std::string filter = "gaussian";  ///< a render/filters.h name (OpenImageIO 2.4's Filter2D family)
   float filterWidth = 0.0f;         ///< pixels; 0 means the filter's recommended width
   double shadingRate = 4.0;         ///< longest micropolygon edge, pixels (see DiceOptions)
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)

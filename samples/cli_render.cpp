@@ -313,8 +313,9 @@ CommandRunner AddRenderCommand(CLI::App& app) {
                       ") or ka,kd,ks,n (default plastic)");
   cmd->add_flag("--flip-normals", args->flipNormals,
                 "Reverse the model's orientation (N -> -N), e.g. for Newell's teacup");
-  cmd->add_option("--filter", args->filter,
-                  "Reconstruction filter, an OpenImageIO Filter2D (default gaussian)")
+  cmd->add_option(
+         "--filter", args->filter,
+         "Reconstruction filter, one of OpenImageIO 2.4's Filter2D family (default gaussian)")
       ->check(CLI::IsMember(std::vector<std::string>(FilterNames().begin(), FilterNames().end())));
   cmd->add_option("--filter-width", args->filterWidth,
                   "Filter width in pixels (default: the filter's recommended width)")
