@@ -2,7 +2,6 @@
 #include "render/rasterizer.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -36,47 +35,78 @@ inline float UnitFloat(uint32_t h) {
 // at most 2e-4 of a micropolygon.
 constexpr float kInsideSlack = 2e-4f;
 
-// The coverage test of one block of `count` ≤ 64 samples of a pixel: bit s is set when sample
-// s lies inside the micropolygon (barycentrics wA, wB, wC ≥ −slack) and nearer than the depth
-// stored there. The SSE2 path computes exactly the scalar path's products and sums (no fused
-// multiply-add), four samples per instruction, so both give the same bits.
-struct CoverageTest {
+// One micropolygon's coverage of a pixel's samples, tested and written in one pass: sample s
+// is taken when it lies inside (barycentrics wA, wB, wC ≥ −slack) and nearer than the depth
+// stored there; then its depth, patch, (u,v) and (if kept) micropolygon are written. The SSE2
+// path does exactly the scalar path's products and sums (no fused multiply-add), four samples
+// per instruction, and blends its results into the buffers, so both write the same bits.
+struct SampleWriter {
   float bA, bB, cA, cB;  // wB = bA·dx + bB·dy, wC = cA·dx + cB·dy
   float z0, dzB, dzC;    // z = z0 + wB·dzB + wC·dzC
+  float u0, duB, duC;    // u = u0 + wB·duB + wC·duC (the slack lets it stray a hair outside
+  float v0, dvB, dvC;    // the domain; Evaluate clamps it back), and v alike
+  uint32_t id, tri;
+  // The buffers, at the pixel's first sample.
+  const float *ox, *oy;
+  float *depth, *u, *v;
+  uint32_t *ids, *tris;  // tris may be null
 
-  bool Inside(float dx, float dy, float depth) const {
+  void One(float pdx, float pdy, int s) const {
+    const float dx = pdx + ox[s], dy = pdy + oy[s];
     const float wB = bA * dx + bB * dy;
     const float wC = cA * dx + cB * dy;
     const float wA = 1.0f - wB - wC;
     const float z = z0 + wB * dzB + wC * dzC;
-    return (wA >= -kInsideSlack) & (wB >= -kInsideSlack) & (wC >= -kInsideSlack) & (z < depth);
+    if ((wA >= -kInsideSlack) & (wB >= -kInsideSlack) & (wC >= -kInsideSlack) & (z < depth[s])) {
+      depth[s] = z;
+      ids[s] = id;
+      u[s] = u0 + wB * duB + wC * duC;
+      v[s] = v0 + wB * dvB + wC * dvC;
+      if (tris) tris[s] = tri;
+    }
   }
 
-  uint64_t Mask(float pdx, float pdy, const float* ox, const float* oy, const float* depth,
-                int count) const {
-    uint64_t mask = 0;
+  // Samples [0, count) of the pixel whose origin is (pdx, pdy) from the first vertex.
+  void Pixel(float pdx, float pdy, int count) const {
     int s = 0;
 #if defined(__SSE2__)
-    const __m128 vbA = _mm_set1_ps(bA), vbB = _mm_set1_ps(bB);
-    const __m128 vcA = _mm_set1_ps(cA), vcB = _mm_set1_ps(cB);
-    const __m128 vz0 = _mm_set1_ps(z0), vdzB = _mm_set1_ps(dzB), vdzC = _mm_set1_ps(dzC);
     const __m128 vpdx = _mm_set1_ps(pdx), vpdy = _mm_set1_ps(pdy);
     const __m128 one = _mm_set1_ps(1.0f), slack = _mm_set1_ps(-kInsideSlack);
+    auto blend = [](__m128 m, __m128 a, __m128 b) {  // m ? a : b
+      return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b));
+    };
     for (; s + 4 <= count; s += 4) {
       const __m128 dx = _mm_add_ps(vpdx, _mm_loadu_ps(ox + s));
       const __m128 dy = _mm_add_ps(vpdy, _mm_loadu_ps(oy + s));
-      const __m128 wB = _mm_add_ps(_mm_mul_ps(vbA, dx), _mm_mul_ps(vbB, dy));
-      const __m128 wC = _mm_add_ps(_mm_mul_ps(vcA, dx), _mm_mul_ps(vcB, dy));
+      const __m128 wB =
+          _mm_add_ps(_mm_mul_ps(_mm_set1_ps(bA), dx), _mm_mul_ps(_mm_set1_ps(bB), dy));
+      const __m128 wC =
+          _mm_add_ps(_mm_mul_ps(_mm_set1_ps(cA), dx), _mm_mul_ps(_mm_set1_ps(cB), dy));
       const __m128 wA = _mm_sub_ps(_mm_sub_ps(one, wB), wC);
-      const __m128 z = _mm_add_ps(_mm_add_ps(vz0, _mm_mul_ps(wB, vdzB)), _mm_mul_ps(wC, vdzC));
-      const __m128 in =
-          _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(wA, slack), _mm_cmpge_ps(wB, slack)),
-                     _mm_and_ps(_mm_cmpge_ps(wC, slack), _mm_cmplt_ps(z, _mm_loadu_ps(depth + s))));
-      mask |= uint64_t(_mm_movemask_ps(in)) << s;
+      auto lerp = [&](float a0, float aB, float aC) {
+        return _mm_add_ps(_mm_add_ps(_mm_set1_ps(a0), _mm_mul_ps(wB, _mm_set1_ps(aB))),
+                          _mm_mul_ps(wC, _mm_set1_ps(aC)));
+      };
+      const __m128 z = lerp(z0, dzB, dzC);
+      const __m128 old = _mm_loadu_ps(depth + s);
+      const __m128 in = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(wA, slack), _mm_cmpge_ps(wB, slack)),
+                                   _mm_and_ps(_mm_cmpge_ps(wC, slack), _mm_cmplt_ps(z, old)));
+      if (_mm_movemask_ps(in) == 0) continue;
+      _mm_storeu_ps(depth + s, blend(in, z, old));
+      _mm_storeu_ps(u + s, blend(in, lerp(u0, duB, duC), _mm_loadu_ps(u + s)));
+      _mm_storeu_ps(v + s, blend(in, lerp(v0, dvB, dvC), _mm_loadu_ps(v + s)));
+      auto blendIds = [&](uint32_t* dst, uint32_t value) {
+        const __m128i m = _mm_castps_si128(in);
+        const __m128i oldIds = _mm_loadu_si128(reinterpret_cast<const __m128i*>(dst));
+        const __m128i ids4 = _mm_or_si128(_mm_and_si128(m, _mm_set1_epi32(int32_t(value))),
+                                          _mm_andnot_si128(m, oldIds));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), ids4);
+      };
+      blendIds(ids + s, id);
+      if (tris) blendIds(tris + s, tri);
     }
 #endif
-    for (; s < count; ++s) mask |= uint64_t(Inside(pdx + ox[s], pdy + oy[s], depth[s])) << s;
-    return mask;
+    for (; s < count; ++s) One(pdx, pdy, s);
   }
 };
 
@@ -171,9 +201,11 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
       const float bA = cy * inv, bB = -cx * inv;
       const float cA = -by * inv, cB = bx * inv;
       const float dzB = B.z - A.z, dzC = C.z - A.z;
-      const CoverageTest cover{bA, bB, cA, cB, A.z, dzB, dzC};
       const float duB = B.u - A.u, duC = C.u - A.u;
       const float dvB = B.v - A.v, dvC = C.v - A.v;
+      // The buffer pointers are set per pixel below.
+      SampleWriter w{bA,  bB,  cA, cB, A.z, dzB, dzC, A.u, duB, duC, A.v,
+                     dvB, dvC, id, t,  ox,  oy,  sd,  su,  sv,  sid, stri};
       // Per pixel, the largest value each barycentric takes over the pixel's square: a linear
       // function peaks at a corner, at offset (max(0,∂x), max(0,∂y)) from the pixel origin.
       // A pixel where one of them stays below −slack holds no covered sample.
@@ -194,27 +226,14 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
               continue;
             }
           }
-          // Two passes per block of ≤ 64 samples: a branch-free pass computes which samples are
-          // inside and nearer (a bit mask), then only those are written.
-          for (int s0 = 0; s0 < spp; s0 += 64) {
-            const int count = std::min(64, spp - s0);
-            const size_t kb = k + size_t(s0);
-            uint64_t mask = cover.Mask(pdx, pdy, ox + kb, oy + kb, sd + kb, count);
-            while (mask) {
-              const int s = std::countr_zero(mask);
-              mask &= mask - 1;
-              const size_t q = kb + size_t(s);
-              const float dx = pdx + ox[q], dy = pdy + oy[q];
-              const float wB = bA * dx + bB * dy;
-              const float wC = cA * dx + cB * dy;
-              sd[q] = A.z + wB * dzB + wC * dzC;
-              sid[q] = id;
-              // The slack lets (u,v) stray a hair outside the domain; Evaluate clamps it back.
-              su[q] = A.u + wB * duB + wC * duC;
-              sv[q] = A.v + wB * dvB + wC * dvC;
-              if (stri) stri[q] = t;
-            }
-          }
+          w.ox = ox + k;
+          w.oy = oy + k;
+          w.depth = sd + k;
+          w.u = su + k;
+          w.v = sv + k;
+          w.ids = sid + k;
+          w.tris = stri ? stri + k : nullptr;
+          w.Pixel(pdx, pdy, spp);
           k += spp;
         }
       }
