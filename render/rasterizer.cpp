@@ -119,18 +119,22 @@ inline uint32_t PixelHash(int px, int py, uint32_t seed) {
   return Mix(h ^ uint32_t(py));
 }
 
-inline glm::vec2 OffsetFromPixelHash(uint32_t pixelHash, int s, int strata) {
+// Sample s of a pixel: stratum (column, row) = (s mod strata, s div strata), jittered by
+// two hashes of (pixel hash, s); `inv` = 1/strata. Reset's loop spells the same arithmetic
+// out with the strata tabulated, so that it vectorizes.
+inline glm::vec2 OffsetFromPixelHash(uint32_t pixelHash, int s, float column, float row,
+                                     float inv) {
   const uint32_t h = Mix(pixelHash ^ uint32_t(s) * 0x85ebca6bu);
   const float jx = UnitFloat(h), jy = UnitFloat(Mix(h ^ 0xc2b2ae35u));
-  const float inv = 1.0f / float(strata);
-  const float ox = (float(s % strata) + jx) * inv, oy = (float(s / strata) + jy) * inv;
+  const float ox = (column + jx) * inv, oy = (row + jy) * inv;
   // (k + j)/n can round up to 1 in float; keep the sample inside its pixel.
   constexpr float kBelowOne = 1.0f - std::numeric_limits<float>::epsilon() / 2;
   return {std::min(ox, kBelowOne), std::min(oy, kBelowOne)};
 }
 
 glm::vec2 SampleOffset(int px, int py, int s, int strata, uint32_t seed) {
-  return OffsetFromPixelHash(PixelHash(px, py, seed), s, strata);
+  return OffsetFromPixelHash(PixelHash(px, py, seed), s, float(s % strata), float(s / strata),
+                             1.0f / float(strata));
 }
 
 void TileSamples::Reset(const SampleRegion& r, uint32_t seed, bool keepTriangles) {
@@ -144,14 +148,26 @@ void TileSamples::Reset(const SampleRegion& r, uint32_t seed, bool keepTriangles
   v.resize(n);
   tri.resize(keepTriangles ? n : 0);
   const int spp = r.SamplesPerPixel();
+  // Each sample's stratum, once: the loop below then has no integer division.
+  strataColumn.resize(size_t(spp));
+  strataRow.resize(size_t(spp));
+  for (int s = 0; s < spp; ++s) {
+    strataColumn[size_t(s)] = float(s % r.strata);
+    strataRow[size_t(s)] = float(s / r.strata);
+  }
+  const float inv = 1.0f / float(r.strata);
+  const float* const column = strataColumn.data();
+  const float* const row = strataRow.data();
+  float* const sx = x.data();
+  float* const sy = y.data();
   size_t k = 0;
   for (int j = 0; j < r.height; ++j) {
-    for (int i = 0; i < r.width; ++i) {
+    for (int i = 0; i < r.width; ++i, k += size_t(spp)) {
       const uint32_t ph = PixelHash(r.x0 + i, r.y0 + j, seed);
-      for (int s = 0; s < spp; ++s, ++k) {
-        const glm::vec2 o = OffsetFromPixelHash(ph, s, r.strata);
-        x[k] = o.x;
-        y[k] = o.y;
+      for (int s = 0; s < spp; ++s) {
+        const glm::vec2 o = OffsetFromPixelHash(ph, s, column[s], row[s], inv);
+        sx[k + size_t(s)] = o.x;
+        sy[k + size_t(s)] = o.y;
       }
     }
   }

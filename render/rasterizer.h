@@ -42,6 +42,7 @@ struct TileSamples {
   /// The visible micropolygon (index into DicedPatch::triangles), for the wireframe mode,
   /// which draws the diced mesh; empty (and not written) unless Reset was asked to keep it.
   std::vector<uint32_t> tri;
+  std::vector<float> strataColumn, strataRow;  ///< per sample index: its stratum (Reset's)
 
   /// Sizes the buffers for `region` (reusing capacity), places the samples, clears the hits.
   /// `keepTriangles`: also record each visible sample's micropolygon in `tri`.
