@@ -4,12 +4,16 @@
 #                                                        #include "render/renderer.h"
 #   P/lib/libpatchlight_{surfaces,shading,render}.a      the three libraries (static by default)
 #   P/bin/patchlight                                     the command-line program
+#   P/lib/patchlight/patchlight_oiio.so                  the OpenImageIO module the program and
+#                                                        the library dlopen() for EXR/TIFF,
+#                                                        image reading and colour-bar text
 #   P/lib/cmake/patchlight/                              patchlightConfig.cmake, ...Version,
 #                                                        patchlightTargets.cmake, FindOpenSubdiv
 #
 # A consumer writes find_package(patchlight REQUIRED) and
 # target_link_libraries(app PRIVATE patchlight::render) and gets the include path, surfaces,
 # shading and every third-party library the static archives need (samples/link_example).
+# OpenImageIO is not among them: only the module links it.
 #
 # Nothing generated needs installing: the built-in teapot's text (generated/teapot_data.cpp)
 # is compiled into the surfaces archive, and no public header is generated.
@@ -40,6 +44,10 @@ install(TARGETS surfaces shading render patchlight_root patchlight_warnings
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS patchlight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The module is not in the export (nothing links it): render finds it at run time as
+# <program dir>/../<libdir>/patchlight/, or at the compiled-in <prefix>/<libdir>/patchlight/
+# (render/oiio_module.h).
+install(TARGETS patchlight_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
 
 # Headers by folder rather than by list, so a header added next month is installed too.
 foreach(_dir surfaces shading render)

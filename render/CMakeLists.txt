@@ -1,5 +1,6 @@
 # render: camera, dicing rates, tile rasterizer, visibility samples, shading pass, film, images.
-# The only library that talks to OpenImageIO.
+# It links no OpenImageIO (issue 6, process startup): PNG is written with zlib, and what needs
+# OpenImageIO is in the patchlight_oiio module below, dlopen()ed on first need.
 add_library(render)
 add_library(patchlight::render ALIAS render)
 target_sources(render PRIVATE
@@ -31,5 +32,33 @@ target_sources(render PRIVATE
 set_source_files_properties(filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
-  PRIVATE patchlight_warnings PkgConfig::OpenImageIO TBB::tbb
+  PRIVATE patchlight_warnings TBB::tbb
   PRIVATE nlohmann_json::nlohmann_json)
+
+# Images without OpenImageIO at startup (issue 6): the native PNG writer (zlib), and the loader
+# of the OpenImageIO module, which looks next to the program, in <prefix>/<libdir>/patchlight
+# relative to it, then in the compiled-in install folder (render/oiio_module.h).
+include(GNUInstallDirs)
+target_sources(render PRIVATE
+  png_writer.cpp
+  oiio_module.cpp
+)
+set_source_files_properties(oiio_module.cpp PROPERTIES COMPILE_DEFINITIONS
+  "PATCHLIGHT_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";PATCHLIGHT_INSTALL_FULL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
+target_link_libraries(render PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
+
+# patchlight_oiio.so: EXR/TIFF output, image reading and text drawing through OpenImageIO
+# (render/oiio/oiio_module_impl.cpp). A MODULE: nothing links it; render loads it by path. It
+# includes render's headers but links no patchlight archive. In the build tree it sits next to
+# the patchlight program (PROJECT_BINARY_DIR), where the loader looks first.
+add_library(patchlight_oiio MODULE oiio/oiio_module_impl.cpp)
+target_link_libraries(patchlight_oiio PRIVATE patchlight_root glm::glm patchlight_warnings
+                      PkgConfig::OpenImageIO)
+set_target_properties(patchlight_oiio PROPERTIES
+  PREFIX ""
+  OUTPUT_NAME patchlight_oiio
+  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}"
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+# Programs that may need it (EXR/TIFF output, colour bars) build it too.
+add_dependencies(render patchlight_oiio)

@@ -1,8 +1,9 @@
-// The error heat map: angles to turbo colours, and the labelled colour bar (OpenImageIO).
+// The error heat map: angles to turbo colours (render/turbo_table.h), and the labelled colour
+// bar, whose text OpenImageIO draws through patchlight's module (render/oiio_module.h).
 #include "render/error_map.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "render/oiio_module.h"
+#include "render/turbo_table.h"
 
 #include <algorithm>
 #include <array>
@@ -20,20 +21,14 @@ float SrgbToLinear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-// OpenImageIO's turbo, sampled at t = i/255 (a 256×1 ramp through color_map) and decoded to
-// linear. Built once, on first use (thread-safe static initialization).
+// OpenImageIO's turbo at t = i/255 (render/turbo_table.h), decoded to linear. Built once, on
+// first use (thread-safe static initialization).
 const std::array<glm::vec3, kTableSize>& TurboTable() {
+  static_assert(detail::kTurboEntries == kTableSize);
   static const std::array<glm::vec3, kTableSize> table = [] {
     std::array<glm::vec3, kTableSize> t{};
-    OIIO::ImageBuf ramp(OIIO::ImageSpec(kTableSize, 1, 1, OIIO::TypeDesc::FLOAT));
     for (int i = 0; i < kTableSize; ++i) {
-      const float v = float(i) / (kTableSize - 1);
-      ramp.setpixel(i, 0, &v, 1);
-    }
-    const OIIO::ImageBuf mapped = OIIO::ImageBufAlgo::color_map(ramp, 0, "turbo");
-    for (int i = 0; i < kTableSize; ++i) {
-      float rgb[3] = {0.0f, 0.0f, 0.0f};
-      mapped.getpixel(i, 0, rgb, 3);
+      const auto& rgb = detail::kTurboSrgb[size_t(i)];
       t[i] = glm::vec3(SrgbToLinear(rgb[0]), SrgbToLinear(rgb[1]), SrgbToLinear(rgb[2]));
     }
     return t;
@@ -151,6 +146,17 @@ bool DrawErrorColorBar(Image& image, const ErrorScale& scale, const std::string&
   const int barW = std::max(6, font * 3 / 4);
   const int barH = std::max(16, h * 2 / 5);
 
+  // The text needs OpenImageIO: load its module first, so a failure leaves the image alone.
+  std::string why;
+  const OiioModule* oiio = LoadOiioModule(&why);
+  if (!oiio) {
+    if (error) *error = "colour bar: its text needs " + why;
+    return false;
+  }
+  auto textWidth = [&](const std::string& s, int size, int* width) {
+    int height = 0;
+    return oiio->TextSize(s, size, kFont, width, &height);
+  };
   // Tick labels decide the panel's width; measure them (this also proves the font loads).
   const std::vector<double> ticks = ErrorScaleTicks(scale);
   const double step = scale.log ? 0.0 : (ticks.size() > 1 ? ticks[1] - ticks[0] : 0.0);
@@ -158,20 +164,21 @@ bool DrawErrorColorBar(Image& image, const ErrorScale& scale, const std::string&
   int labelW = 0;
   for (double t : ticks) {
     labels.push_back(FormatDegrees(t, step));
-    const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(labels.back(), font, kFont);
-    if (!r.defined()) {
+    int width = 0;
+    if (!textWidth(labels.back(), font, &width)) {
       if (error)
         *error = std::string("colour bar: cannot load the font ") + kFont +
                  " (install fonts-dejavu-core)";
       return false;
     }
-    labelW = std::max(labelW, r.width());
+    labelW = std::max(labelW, width);
   }
   // Degrees in words: DejaVuSans has "°", but OpenImageIO 2.4 draws it like a zero.
   const std::string title = scale.log ? "error, deg (log)" : "error, deg";
-  const int titleW = OIIO::ImageBufAlgo::text_size(title, font, kFont).width();
+  int titleW = 0, captionW = 0;
+  textWidth(title, font, &titleW);  // the font loaded above; an empty text measures 0
   const int captionFont = std::max(8, font * 4 / 5);
-  const int captionW = OIIO::ImageBufAlgo::text_size(caption, captionFont, kFont).width();
+  textWidth(caption, captionFont, &captionW);
 
   // Layout, right edge: [pad labels pad tick bar pad]; title above, caption under the bar.
   const int tickLen = std::max(3, barW / 2);
@@ -191,15 +198,18 @@ bool DrawErrorColorBar(Image& image, const ErrorScale& scale, const std::string&
     FillOver(image, barX0, y, barX1, y + 1, ErrorColour(t), 1.0f);
   }
 
-  OIIO::ImageBuf buf(OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::FLOAT), image.rgba.data());
   const float white[4] = {0.92f, 0.92f, 0.92f, 1.0f};
   bool ok = true;
-  auto text = [&](int x, int y, const std::string& s, int size, OIIO::ImageBufAlgo::TextAlignX ax,
-                  OIIO::ImageBufAlgo::TextAlignY ay) {
-    ok = OIIO::ImageBufAlgo::render_text(buf, x, y, s, size, kFont, white, ax, ay) && ok;
+  std::string textError;
+  auto text = [&](int x, int y, const std::string& s, int size, TextAlignX ax, TextAlignY ay) {
+    std::string e;
+    if (!oiio->DrawText(image, x, y, s, size, kFont, white, ax, ay, &e)) {
+      ok = false;
+      if (textError.empty()) textError = e;
+    }
   };
-  using AX = OIIO::ImageBufAlgo::TextAlignX;
-  using AY = OIIO::ImageBufAlgo::TextAlignY;
+  using AX = TextAlignX;
+  using AY = TextAlignY;
   text(barX1, py0 + pad, title, font, AX::Right, AY::Top);
   for (size_t i = 0; i < ticks.size(); ++i) {
     const double t = ErrorScalePosition(scale, ticks[i]);
@@ -208,7 +218,7 @@ bool DrawErrorColorBar(Image& image, const ErrorScale& scale, const std::string&
     text(barX0 - tickLen - pad / 2, y, labels[i], font, AX::Right, AY::Center);
   }
   text(barX1, barY1 + pad, caption, captionFont, AX::Right, AY::Top);
-  if (!ok && error) *error = "colour bar: " + buf.geterror();
+  if (!ok && error) *error = "colour bar: " + textError;
   return ok;
 }
 

@@ -8,6 +8,10 @@
 // linear here and the written PNG shows the map's true colours. The background stays
 // transparent; the colour bar sits on its own dark, mostly opaque panel so it reads on any
 // backdrop. Text uses the DejaVuSans font (fonts-dejavu-core).
+//
+// OpenImageIO: the colour map is a table of constants (render/turbo_table.h), so heat maps need
+// no OpenImageIO; only the colour bar's text does, drawn through patchlight's OpenImageIO
+// module (render/oiio_module.h), loaded when the first bar is drawn.
 #pragma once
 
 #include "render/scene.h"
@@ -54,8 +58,8 @@ std::string FormatDegrees(double degrees, double step);
 
 /// Draws the colour bar in the image's bottom-right corner: the title ("error, deg"), the
 /// gradient, ticks labelled in degrees, and `caption` (e.g. "normal error: area, level 8")
-/// under the bar. False with a one-line
-/// *error if the font cannot be loaded; the image is then left as it was.
+/// under the bar. False with a one-line *error if the OpenImageIO module or the font cannot be
+/// loaded; the image is then left as it was.
 bool DrawErrorColorBar(Image& image, const ErrorScale& scale, const std::string& caption,
                        std::string* error);
 

@@ -1,4 +1,8 @@
-// patchlight — render: image files, through OpenImageIO (only this file and film.cpp see it).
+// patchlight — render: image files. PNG is written by patchlight itself (zlib,
+// render/png_writer.h); EXR, TIFF and every read go through OpenImageIO in patchlight's
+// OpenImageIO module, patchlight_oiio.so, loaded on first need (render/oiio_module.h), so a
+// program that writes only PNG never loads OpenImageIO. Without the module, EXR/TIFF writes and
+// reads fail with a one-line message naming the file and the module (non-zero exit in the CLI).
 //
 // Formats by extension (case-insensitive):
 //  - .exr: linear float RGBA, premultiplied (the EXR convention), then the image's AOV channels
@@ -10,12 +14,14 @@
 //
 // Metadata: Software and ImageDescription always; the ImageMetadata::attributes (render settings,
 // RenderAttributes) into every format, typed in EXR (int, float, string, v3f), as text where
-// the format stores only text (PNG text chunks). TIFF keeps only its own tags (Software,
-// ImageDescription, ...): OpenImageIO's TIFF writer drops other names, so the settings reach a
-// TIFF through ImageDescription only.
+// the format stores only text (PNG tEXt chunks, under the same keywords OpenImageIO's PNG
+// writer used: "Software", "Description", the attribute names, "oiio:ColorSpace"). TIFF keeps only
+// its own tags (Software, ImageDescription, ...): OpenImageIO's TIFF writer drops other names, so
+// the settings reach a TIFF through ImageDescription only.
 //
-// Memory: the image is converted and written in strips of scanlines (kWriteStripRows), so
-// writing needs a few MB beyond the image itself, whatever its size.
+// Memory: the image is converted and written in strips of scanlines (kWriteStripRows; PNG:
+// kPngStripRows, a few strips per thread at a time), so writing needs a few MB beyond the
+// image itself, whatever its size.
 //
 // Error contract: false plus a one-line message naming the path. A write goes to a temporary
 // file in the target folder that is renamed into place only when complete, so a failed write
@@ -47,8 +53,10 @@ struct ImageMetadata {
 
 struct ImageWriteOptions {
   int bits = 8;  ///< PNG and TIFF: 8 or 16 bits per channel; EXR: ignored (always float)
-  /// zlib level of PNG (0–9). OpenImageIO's default is 6; 4 writes the default 1920x1080
-  /// teapot in 0.15 s instead of 0.21 s for a file 14% larger (322 KB instead of 282 KB).
+  /// zlib level of PNG (0–9; 0 stores uncompressed). The writer deflates with zlib's run-length
+  /// strategy (render/png_writer.cpp), where levels 1–9 give nearly the same file: the default
+  /// 1920x1080 teapot is 378 KB in ~32 ms with 2 threads (OpenImageIO at level 4: 319 KB in
+  /// ~200 ms).
   int pngCompression = 4;
 };
 
@@ -76,7 +84,8 @@ std::vector<ImageAttribute> RenderAttributes(const RenderOptions& options, const
 /// True when `path`'s extension names a format that holds AOVs and float data (.exr).
 bool IsFloatImagePath(const std::string& path);
 
-/// Reads the first 4 channels (missing ones: 0, alpha 1) of any image OpenImageIO reads, as
+/// Reads the first 4 channels (missing ones: 0, alpha 1) of any image OpenImageIO reads (through
+/// the module; false with a message naming it when it is missing), as
 /// stored: no colour conversion and no (un)premultiplication (8-bit k reads as k/255). Meant
 /// for tests and comparisons; `description` (may be null) receives ImageDescription.
 bool ReadImage(const std::string& path, Image* image, std::string* error,

@@ -8,7 +8,8 @@ packages=(
   libosd-dev          # OpenSubdiv 3.5: subdivision limit surfaces (Bfr)
   libeigen3-dev       # control nets of any degree, least squares
   libglm-dev          # vector math, camera
-  libopenimageio-dev  # image output, reconstruction filters, colour maps
+  zlib1g-dev          # the PNG writer
+  libopenimageio-dev  # EXR/TIFF output and image reading, in the patchlight_oiio module
   openimageio-tools   # oiiotool, used to inspect outputs
   libtbb-dev          # tiles in parallel
   libcli11-dev        # command line

@@ -59,7 +59,11 @@ target_compile_definitions(unit_tests PRIVATE
   PATCHLIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 target_link_libraries(unit_tests PRIVATE render surfaces shading GTest::gtest_main
                       patchlight_warnings)
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+# Tests that read images, write EXR/TIFF or draw colour bars load patchlight's OpenImageIO
+# module; unit_tests is not next to it, so it is named (tests/oiio_module_test.cpp also sets it
+# for a direct run of the binary).
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
 
 # Legal but nasty geometry renders without NaN (issue 7).
 target_sources(unit_tests PRIVATE
@@ -73,6 +77,8 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME bad_inputs
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
                    $<TARGET_FILE:patchlight>)
+  set_tests_properties(bad_inputs PROPERTIES
+                       ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
 endif()
 # Reconstruction filters against OpenImageIO's Filter2D (issue 6).
 target_sources(unit_tests PRIVATE
@@ -92,3 +98,17 @@ add_test(NAME install_link_example
                  "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_link_test.cmake)
 set_tests_properties(install_link_example PROPERTIES TIMEOUT 300)
+# Images without OpenImageIO at startup (issue 6): the native PNG writer against OpenImageIO's
+# (read back through it), the OpenImageIO module (loading, refusal when missing, a PNG render
+# that neither links nor loads OpenImageIO, through the patchlight program) and the embedded
+# turbo colour map against OpenImageIO's.
+target_sources(unit_tests PRIVATE
+  png_writer_test.cpp
+  oiio_module_test.cpp
+  turbo_table_test.cpp
+)
+target_link_libraries(unit_tests PRIVATE PkgConfig::OpenImageIO ZLIB::ZLIB TBB::tbb)
+target_compile_definitions(unit_tests PRIVATE
+  PATCHLIGHT_TEST_OIIO_MODULE="$<TARGET_FILE:patchlight_oiio>"
+  PATCHLIGHT_TEST_PROGRAM="$<TARGET_FILE:patchlight>")
+add_dependencies(unit_tests patchlight patchlight_oiio)

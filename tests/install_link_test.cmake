@@ -6,7 +6,10 @@
 #   3. samples/link_example, a separate project, configures against the prefix through
 #      find_package(patchlight) alone, builds, and runs;
 #   4. its output holds the evaluated point, the normal and the teapot's patch count, and the
-#      image it wrote exists and is not empty.
+#      image it wrote exists and is not empty;
+#   5. the OpenImageIO module is installed in <libdir>/patchlight, and the installed program
+#      writes an .exr through it (found from its own folder, no PATCHLIGHT_OIIO_MODULE), while
+#      the program itself links no OpenImageIO.
 #
 # cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DCXX_COMPILER=... [-DBUILD_TYPE=...]
 #       [-DGENERATOR=...] [-DCXX_FLAGS=...] [-DLINKER_FLAGS=...] -P install_link_test.cmake
@@ -58,7 +61,8 @@ foreach(_file
     "${_config_dir}/patchlightConfig.cmake"
     "${_config_dir}/patchlightConfigVersion.cmake"
     "${_config_dir}/patchlightTargets.cmake"
-    "${_config_dir}/FindOpenSubdiv.cmake")
+    "${_config_dir}/FindOpenSubdiv.cmake"
+    "${_config_dir}/../../patchlight/patchlight_oiio.so")
   if(NOT EXISTS "${_file}")
     message(FATAL_ERROR "not installed: ${_file}")
   endif()
@@ -124,3 +128,23 @@ if(_bytes EQUAL 0)
   message(FATAL_ERROR "${_image} is empty")
 endif()
 message(STATUS "link_example:\n${_run}image: ${_bytes} bytes")
+
+# 5. The module, through the installed program alone: no environment variable pointing at the
+# build tree, so the program must find <prefix>/bin/../<libdir>/patchlight/patchlight_oiio.so.
+set(_exr "${_work}/installed.exr")
+run_step("installed patchlight writes an .exr through the module" _out
+         "${CMAKE_COMMAND}" -E env --unset=PATCHLIGHT_OIIO_MODULE
+         "${_prefix}/bin/patchlight" render builtin:teapot --size 32x24 -q -o "${_exr}")
+if(NOT EXISTS "${_exr}")
+  message(FATAL_ERROR "the installed patchlight wrote no ${_exr}")
+endif()
+file(SIZE "${_exr}" _bytes)
+if(_bytes EQUAL 0)
+  message(FATAL_ERROR "${_exr} is empty")
+endif()
+run_step("ldd of the installed program" _ldd ldd "${_prefix}/bin/patchlight")
+string(FIND "${_ldd}" "OpenImageIO" _at)
+if(NOT _at EQUAL -1)
+  message(FATAL_ERROR "the installed patchlight links OpenImageIO:\n${_ldd}")
+endif()
+message(STATUS "installed module: ${_exr} (${_bytes} bytes) written through it")
