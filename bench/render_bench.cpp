@@ -47,6 +47,7 @@ void BM_RenderTeapot(benchmark::State& state) {
     sum.shadeSeconds += stats.shadeSeconds;
     sum.filterSeconds += stats.filterSeconds;
     sum.threads = stats.threads;
+    sum.micropolygonTileOverlaps = stats.micropolygonTileOverlaps;
   }
   const double n = double(state.iterations());
   state.counters["threads"] = sum.threads;
@@ -54,6 +55,8 @@ void BM_RenderTeapot(benchmark::State& state) {
   state.counters["raster_s"] = sum.rasterSeconds / n;
   state.counters["shade_s"] = sum.shadeSeconds / n;
   state.counters["filter_s"] = sum.filterSeconds / n;
+  // Micropolygons rasterized (summed over the tiles they reach; occlusion culling lowers it).
+  state.counters["raster_mp"] = double(sum.micropolygonTileOverlaps);
 }
 BENCHMARK(BM_RenderTeapot)
     ->ArgNames({"per_sample", "threads", "rate"})

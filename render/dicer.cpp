@@ -191,18 +191,25 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
     MicropolygonChunk c;
     c.first = first;
     c.count = std::min(kChunkTriangles, numTris - first);
-    c.x0 = c.y0 = 1e30f;
-    c.x1 = c.y1 = -1e30f;
+    c.x0 = c.y0 = c.z0 = 1e30f;
+    c.x1 = c.y1 = c.z1 = -1e30f;
     for (uint32_t t = first; t < first + c.count; ++t) {
       for (uint32_t idx : out->triangles[t]) {
         const DicedVertex& v = out->vertices[idx];
         if (v.z <= 0.0f) continue;
         c.x0 = std::min(c.x0, v.x), c.x1 = std::max(c.x1, v.x);
         c.y0 = std::min(c.y0, v.y), c.y1 = std::max(c.y1, v.y);
+        c.z0 = std::min(c.z0, v.z), c.z1 = std::max(c.z1, v.z);
       }
     }
     if (c.x0 <= c.x1) out->chunks.push_back(c);
   }
+  // Nearest chunk first, so that occlusion culling (rasterizer.h) can skip the patch's own
+  // far side behind its near side; stable, so the order is fixed.
+  std::stable_sort(
+      out->chunks.begin(), out->chunks.end(),
+      [](const MicropolygonChunk& a, const MicropolygonChunk& b) { return a.z0 < b.z0; });
+  out->z0 = out->chunks.empty() ? 1e30f : out->chunks.front().z0;
   return true;
 }
 

@@ -31,7 +31,9 @@ struct DiceOptions {
   double nearDepth = 1e-6;  ///< vertices nearer than this are "behind the eye"
   /// Patches whose raster bounds miss [−margin, W+margin]×[−margin, H+margin] are culled.
   double margin = 2.0;
-  /// Cull patches outside the view (CullPatch). Off only to check that culling is exact.
+  /// Cull patches outside the view (CullPatch), and chunks hidden behind nearer samples
+  /// (TileSamples::occlusionCulling, set from this by the renderer). Off only to check that
+  /// culling is exact.
   bool cull = true;
   /// > 0: every edge and inner rate is this value (clamped to [1, maxRate]) whatever the
   /// patch's projected size: uniform dicing, the reference adaptive dicing is compared with.
@@ -50,6 +52,7 @@ struct DicedVertex {
 struct MicropolygonChunk {
   uint32_t first = 0, count = 0;
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  float z0 = 0, z1 = 0;  ///< depth range of the in-front vertices (occlusion culling)
 };
 
 /// A patch diced and projected.
@@ -62,6 +65,7 @@ struct DicedPatch {
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<MicropolygonChunk> chunks;
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< raster bounds of the vertices in front of the eye
+  float z0 = 0;  ///< the nearest depth of its chunks (+1e30 when none): the draw order's key
 };
 
 /// The rate an edge needs: the larger of ceil(projected length / shadingRate) and the segments

@@ -147,6 +147,10 @@ void TileSamples::Reset(const SampleRegion& r, uint32_t seed, bool keepTriangles
   u.resize(n);
   v.resize(n);
   tri.resize(keepTriangles ? n : 0);
+  blocksX = (r.width + kOcclusionBlock - 1) / kOcclusionBlock;
+  blocksY = (r.height + kOcclusionBlock - 1) / kOcclusionBlock;
+  blockMaxDepth.assign(size_t(blocksX) * blocksY, std::numeric_limits<float>::infinity());
+  blockStale.assign(size_t(blocksX) * blocksY, 0);
   const int spp = r.SamplesPerPixel();
   // Each sample's stratum, once: the loop below then has no integer division.
   strataColumn.resize(size_t(spp));
@@ -173,6 +177,64 @@ void TileSamples::Reset(const SampleRegion& r, uint32_t seed, bool keepTriangles
   }
 }
 
+std::vector<uint32_t> FrontToBack(std::span<const DicedPatch> patches) {
+  std::vector<uint32_t> order(patches.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return patches[a].z0 < patches[b].z0; });
+  return order;
+}
+
+namespace {
+
+// The largest of n depths (never NaN), four lanes at a time: max is exact in any order.
+float MaxDepth(const float* d, int n) {
+  int k = 0;
+  float m = -std::numeric_limits<float>::infinity();
+#if defined(__SSE2__)
+  __m128 m4 = _mm_set1_ps(m);
+  for (; k + 4 <= n; k += 4) m4 = _mm_max_ps(m4, _mm_loadu_ps(d + k));
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, m4);
+  m = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+#endif
+  for (; k < n; ++k) m = std::max(m, d[k]);
+  return m;
+}
+
+// Occlusion culling of one chunk whose samples lie in tile pixels [i0,i1]×[j0,j1]: true when
+// every block there holds only depths ≤ zLimit. A stale bound is still an upper bound (writes
+// only lower depths), so a block is recomputed only when its stale bound does not decide.
+bool Hidden(TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
+  const SampleRegion& r = ts.region;
+  const int spp = r.SamplesPerPixel();
+  constexpr int kB = TileSamples::kOcclusionBlock;
+  for (int bj = j0 / kB; bj <= j1 / kB; ++bj) {
+    for (int bi = i0 / kB; bi <= i1 / kB; ++bi) {
+      const size_t b = size_t(bj) * ts.blocksX + bi;
+      if (ts.blockMaxDepth[b] <= zLimit) continue;
+      if (!ts.blockStale[b]) return false;
+      float m = -std::numeric_limits<float>::infinity();
+      const int pj1 = std::min(r.height, (bj + 1) * kB), pi1 = std::min(r.width, (bi + 1) * kB);
+      for (int j = bj * kB; j < pj1; ++j)
+        m = std::max(m, MaxDepth(&ts.depth[(size_t(j) * r.width + size_t(bi) * kB) * spp],
+                                 (pi1 - bi * kB) * spp));
+      ts.blockMaxDepth[b] = m;
+      ts.blockStale[b] = 0;
+      if (!(m <= zLimit)) return false;
+    }
+  }
+  return true;
+}
+
+void MarkStale(TileSamples& ts, int i0, int i1, int j0, int j1) {
+  constexpr int kB = TileSamples::kOcclusionBlock;
+  for (int bj = j0 / kB; bj <= j1 / kB; ++bj)
+    for (int bi = i0 / kB; bi <= i1 / kB; ++bi) ts.blockStale[size_t(bj) * ts.blocksX + bi] = 1;
+}
+
+}  // namespace
+
 int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, TileSamples& ts) {
   const SampleRegion& r = ts.region;
   const float fx0 = float(r.x0), fy0 = float(r.y0);
@@ -189,6 +251,20 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
 
   for (const MicropolygonChunk& c : patch.chunks) {
     if (c.x1 < fx0 || c.y1 < fy0 || c.x0 >= fx1 || c.y0 >= fy1) continue;
+    // The chunk's pixels in the tile.
+    const int ci0 = std::max(0, int(std::floor(c.x0)) - r.x0);
+    const int ci1 = std::min(r.width - 1, int(std::floor(c.x1)) - r.x0);
+    const int cj0 = std::max(0, int(std::floor(c.y0)) - r.y0);
+    const int cj1 = std::min(r.height - 1, int(std::floor(c.y1)) - r.y0);
+    if (ci0 > ci1 || cj0 > cj1) continue;
+    if (ts.occlusionCulling) {
+      // No sample of the chunk is nearer than z0 by more than the barycentric slack lets the
+      // interpolation stray outside [z0, z1] (3·slack·(z1 − z0)), plus float rounding of the
+      // interpolation (a few ulp of z; 1e-5·z is ~80 ulp).
+      const float zLimit = c.z0 - 3.0f * kInsideSlack * (c.z1 - c.z0) - 1e-5f * std::abs(c.z0);
+      if (Hidden(ts, ci0, ci1, cj0, cj1, zLimit)) continue;
+      MarkStale(ts, ci0, ci1, cj0, cj1);
+    }
     for (uint32_t t = c.first; t < c.first + c.count; ++t) {
       const auto& tri = patch.triangles[t];
       const DicedVertex& A = patch.vertices[tri[0]];

@@ -11,6 +11,7 @@
 #include "render/dicer.h"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace patchlight {
@@ -44,10 +45,26 @@ struct TileSamples {
   std::vector<uint32_t> tri;
   std::vector<float> strataColumn, strataRow;  ///< per sample index: its stratum (Reset's)
 
+  /// Occlusion culling: RasterizePatch skips a chunk of micropolygons when every sample under
+  /// its bounds already holds a depth nearer than the chunk's nearest point can reach, so it
+  /// cannot pass the depth test anywhere (exact: the image is the same with it off). It pays
+  /// when patches come nearest first (FrontToBack).
+  bool occlusionCulling = true;
+  /// Per block of kOcclusionBlock² sample pixels: an upper bound of the depths stored there
+  /// (exact when not stale; recomputed lazily after writes mark it stale).
+  static constexpr int kOcclusionBlock = 8;
+  int blocksX = 0, blocksY = 0;
+  std::vector<float> blockMaxDepth;
+  std::vector<uint8_t> blockStale;
+
   /// Sizes the buffers for `region` (reusing capacity), places the samples, clears the hits.
   /// `keepTriangles`: also record each visible sample's micropolygon in `tri`.
   void Reset(const SampleRegion& region, uint32_t seed, bool keepTriangles = false);
 };
+
+/// Indices of `patches`, nearest first: by DicedPatch::z0, ties by index. A deterministic
+/// order (the same for every tile), so depth ties always resolve the same way.
+std::vector<uint32_t> FrontToBack(std::span<const DicedPatch> patches);
 
 /// Rasterizes the micropolygons of `patch` that overlap the tile into `samples`, tagging hits
 /// with `id`. Micropolygons with a vertex at depth ≤ nearDepth are skipped. Returns the number of

@@ -213,7 +213,8 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   }
   stats.diceSeconds = Seconds(tDice, Clock::now());
 
-  // --- bin patches into tiles, in patch order (so depth ties resolve the same way always) --
+  // --- bin patches into tiles, nearest first (FrontToBack: occlusion culling then skips what
+  // nearer patches hide; a fixed order, so depth ties resolve the same way always) ----------
   // Memory per tile stays bounded whatever tileSize asks for: at most kMaxTileSamples samples
   // (≈ 20 MB of buffers per thread); images do not depend on the tile size.
   constexpr int kMaxTileSamples = 1 << 18;
@@ -223,7 +224,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
   const int tilesX = (width + tileSize - 1) / tileSize, tilesY = (height + tileSize - 1) / tileSize;
   stats.tiles = tilesX * tilesY;
   std::vector<std::vector<uint32_t>> bins(size_t(tilesX) * tilesY);
-  for (size_t i = 0; i < diced.size(); ++i) {
+  for (const uint32_t i : FrontToBack(diced)) {
     const DicedPatch& d = diced[i];
     if (!kept[i] || d.chunks.empty()) continue;
     // Tile t's samples cover pixels [t·T − M, (t+1)·T + M).
@@ -232,7 +233,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
     const int tx1 = std::min(tilesX - 1, int(std::floor((d.x1 + margin) / tileSize)));
     const int ty1 = std::min(tilesY - 1, int(std::floor((d.y1 + margin) / tileSize)));
     for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) bins[size_t(ty) * tilesX + tx].push_back(uint32_t(i));
+      for (int tx = tx0; tx <= tx1; ++tx) bins[size_t(ty) * tilesX + tx].push_back(i);
   }
 
   // --- tiles in parallel ----------------------------------------------------------------
@@ -269,6 +270,7 @@ Image Render(const Scene& scene, const RenderOptions& options, std::string* erro
         }
         const Clock::time_point a = Clock::now();
         ws.samples.Reset(region, options.seed, options.mode == RenderMode::Wireframe);
+        ws.samples.occlusionCulling = dice.cull;
         ws.patches.clear();
         for (uint32_t k = 0; k < bin.size(); ++k) {
           ws.patches.push_back(&diced[bin[k]]);

@@ -91,7 +91,7 @@ DiceOptions RenderDiceOptions(const Scene& scene, const RenderOptions& opt, int 
 }
 
 // Every object diced with `dice` (culled patches dropped, as Render does) and rasterized into
-// one tile covering the whole image plus `margin` px, in patch order.
+// one tile covering the whole image plus `margin` px, nearest patch first as Render does.
 struct Visibility {
   std::vector<DicedPatch> diced;
   TileSamples samples;
@@ -114,7 +114,12 @@ void DiceAndRasterize(const Scene& scene, const Camera& camera, const RenderOpti
   region.width = opt.width + 2 * margin;
   region.height = opt.height + 2 * margin;
   region.strata = std::max(1, int(std::lround(std::sqrt(double(opt.samplesPerPixel)))));
+  // Render's order, nearest first, and its occlusion culling (off with the view culling).
+  std::vector<DicedPatch> ordered;
+  for (const uint32_t i : FrontToBack(out->diced)) ordered.push_back(std::move(out->diced[i]));
+  out->diced = std::move(ordered);
   out->samples.Reset(region, opt.seed);
+  out->samples.occlusionCulling = dice.cull;
   for (size_t k = 0; k < out->diced.size(); ++k)
     RasterizePatch(out->diced[k], uint32_t(k), float(dice.nearDepth), out->samples);
 }
