@@ -24,6 +24,7 @@ target_sources(unit_tests PRIVATE
   camera_test.cpp
   render_test.cpp
   render_invariants_test.cpp
+  occlusion_test.cpp
   image_io_test.cpp
   aov_test.cpp
 )
