@@ -7,6 +7,7 @@
 #include <glm/matrix.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace patchlight {
@@ -162,13 +163,19 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
   const PatchDomain domain = surface.Domain(patch);
   Tessellation tess = TessellateDomain(domain, out->edgeRates, out->innerRates);
 
-  // One batched evaluation for the whole grid, then projection.
-  std::vector<SurfaceSample> samples(tess.uv.size());
-  surface.Evaluate(patch, tess.uv, samples);
+  // Batched evaluation in blocks of kEvalBlock points, each projected while still in cache
+  // (one grid-sized array of samples, 104 bytes a point, would be fresh memory per patch:
+  // page faults that cost more than the evaluation).
+  constexpr size_t kEvalBlock = 256;
+  std::array<SurfaceSample, kEvalBlock> block;
   out->vertices.resize(tess.uv.size());
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
-  for (size_t k = 0; k < samples.size(); ++k) {
-    const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, samples[k].P));
+  for (size_t k = 0; k < tess.uv.size(); ++k) {
+    if (k % kEvalBlock == 0) {
+      const size_t n = std::min(kEvalBlock, tess.uv.size() - k);
+      surface.Evaluate(patch, std::span(tess.uv).subspan(k, n), std::span(block).first(n));
+    }
+    const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, block[k % kEvalBlock].P));
     DicedVertex& v = out->vertices[k];
     const bool front = r.z > options.nearDepth && std::isfinite(r.x) && std::isfinite(r.y);
     v.x = front ? float(r.x) : 0.0f;
