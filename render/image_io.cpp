@@ -47,6 +47,39 @@ bool IsFloatImagePath(const std::string& path) {
   return Lower(fs::path(path).extension().string()) == ".exr";
 }
 
+namespace {
+
+// The OpenImageIO format name of `path`'s extension ("png", "tiff", "openexr"), or empty.
+std::string FormatOf(const fs::path& path) {
+  const std::string ext = Lower(path.extension().string());
+  if (ext == ".png") return "png";
+  if (ext == ".tif" || ext == ".tiff") return "tiff";
+  if (ext == ".exr") return "openexr";
+  return "";
+}
+
+// EXR and TIFF go through OpenImageIO: the module, or null with the one-line refusal.
+const OiioModule* WriterModule(const std::string& path, std::string* error) {
+  std::string why;
+  const OiioModule* module = LoadOiioModule(&why);
+  if (!module && error) *error = "cannot write '" + path + "': EXR and TIFF need " + why;
+  return module;
+}
+
+}  // namespace
+
+bool CanWriteImageFormat(const std::string& path, std::string* error) {
+  const fs::path target(path);
+  const std::string format = FormatOf(target);
+  if (format.empty()) {
+    if (error)
+      *error = path + ": unknown image extension '" + target.extension().string() +
+               "' (expected .png, .exr, .tif or .tiff)";
+    return false;
+  }
+  return format == "png" || WriterModule(path, error) != nullptr;
+}
+
 bool WriteImage(const std::string& path, const Image& image, const ImageMetadata& metadata,
                 std::string* error) {
   return WriteImage(path, image, metadata, ImageWriteOptions{}, error);
@@ -59,15 +92,8 @@ bool WriteImage(const std::string& path, const Image& image, const ImageMetadata
     return false;
   };
   const fs::path target(path);
-  const std::string ext = Lower(target.extension().string());
-  std::string format;
-  if (ext == ".png") {
-    format = "png";
-  } else if (ext == ".tif" || ext == ".tiff") {
-    format = "tiff";
-  } else if (ext == ".exr") {
-    format = "openexr";
-  } else {
+  const std::string format = FormatOf(target);
+  if (format.empty()) {
     return fail("unknown image extension '" + target.extension().string() +
                 "' (expected .png, .exr, .tif or .tiff)");
   }
@@ -87,14 +113,7 @@ bool WriteImage(const std::string& path, const Image& image, const ImageMetadata
   // EXR and TIFF go through OpenImageIO: load the module before creating anything, so a
   // missing module leaves no file behind either.
   const OiioModule* module = nullptr;
-  if (format != "png") {
-    std::string why;
-    module = LoadOiioModule(&why);
-    if (!module) {
-      if (error) *error = "cannot write '" + path + "': EXR and TIFF need " + why;
-      return false;
-    }
-  }
+  if (format != "png" && !(module = WriterModule(path, error))) return false;
   const std::string temp = TempPath(target);
   std::string why;
   const bool ok = format == "png"

@@ -53,10 +53,10 @@ struct ImageMetadata {
 
 struct ImageWriteOptions {
   int bits = 8;  ///< PNG and TIFF: 8 or 16 bits per channel; EXR: ignored (always float)
-  /// zlib level of PNG (0–9; 0 stores uncompressed). The writer deflates with zlib's run-length
-  /// strategy (render/png_writer.cpp), where levels 1–9 give nearly the same file: the default
-  /// 1920x1080 teapot is 378 KB in ~32 ms with 2 threads (OpenImageIO at level 4: 319 KB in
-  /// ~200 ms).
+  /// zlib level of PNG (0–9; 0 stores uncompressed). Levels 1–5 deflate with zlib's run-length
+  /// strategy (render/png_writer.cpp), where the level barely matters: the default 1920x1080
+  /// teapot is 378 KB in ~32 ms with 2 threads (OpenImageIO at level 4: 319 KB in ~200 ms).
+  /// Levels 6–9 use zlib's default strategy: smaller files, slower.
   int pngCompression = 4;
 };
 
@@ -83,6 +83,11 @@ std::vector<ImageAttribute> RenderAttributes(const RenderOptions& options, const
 
 /// True when `path`'s extension names a format that holds AOVs and float data (.exr).
 bool IsFloatImagePath(const std::string& path);
+
+/// Whether WriteImage can write `path`'s format here, before any work is spent on the image:
+/// a known extension, and for EXR/TIFF the OpenImageIO module loaded (render/oiio_module.h).
+/// False with WriteImage's one-line message otherwise. PNG never loads the module.
+bool CanWriteImageFormat(const std::string& path, std::string* error);
 
 /// Reads the first 4 channels (missing ones: 0, alpha 1) of any image OpenImageIO reads (through
 /// the module; false with a message naming it when it is missing), as

@@ -28,9 +28,11 @@ using Bytes = std::vector<uint8_t>;
 // deflate strategy, by measurement on the default 1920x1080 teapot (1 thread, this machine):
 // all five + Z_RLE 48 ms, 378 KB; Paeth alone 40 ms, 384 KB; Sub+Up 408 KB; Z_FILTERED or the
 // default strategy at level 1–3 are no faster and give 376–436 KB. Z_RLE finds the runs the
-// filters leave (flat background, smooth shading); the zlib level barely matters with it.
+// filters leave (flat background, smooth shading), and the zlib level barely matters with it,
+// so levels up to kRleMaxLevel use it; above, zlib's default strategy trades time for size
+// (16-bit teapot: Z_RLE 2.74 MB in 150 ms, default strategy at level 6 ≈ 2.09 MB in ~2×).
 constexpr std::array<int, 5> kFilters = {0, 1, 2, 3, 4};
-constexpr int kStrategy = Z_RLE;
+constexpr int kRleMaxLevel = 5;
 
 void PutU32(Bytes& out, uint32_t v) {
   out.push_back(uint8_t(v >> 24));
@@ -196,8 +198,9 @@ class StripEncoder {
     // Raw deflate (negative window bits): the zlib header and Adler-32 are written once for the
     // whole image.
     z_stream& z = t.z;
-    const int rcInit =
-        t.ready ? deflateReset(&z) : deflateInit2(&z, level_, Z_DEFLATED, -15, 8, kStrategy);
+    const int rcInit = t.ready ? deflateReset(&z)
+                               : deflateInit2(&z, level_, Z_DEFLATED, -15, 8,
+                                              level_ <= kRleMaxLevel ? Z_RLE : Z_DEFAULT_STRATEGY);
     if (rcInit != Z_OK) {
       s.error = "zlib: cannot start a deflate stream";
       return s;

@@ -161,6 +161,12 @@ TEST(OiioModuleTest, APngRenderNeitherLinksNorLoadsOpenImageIO) {
 
 TEST(OiioModuleTest, ExrAndTiffAreWrittenThroughIt) {
   const fs::path dir = FreshDir("oiio_module_write");
+  // The pre-flight check agrees (the module is there); an unknown extension is refused.
+  std::string why;
+  EXPECT_TRUE(CanWriteImageFormat((dir / "a.exr").string(), &why)) << why;
+  EXPECT_TRUE(CanWriteImageFormat((dir / "a.PNG").string(), &why)) << why;
+  EXPECT_FALSE(CanWriteImageFormat((dir / "a.jpg").string(), &why));
+  EXPECT_NE(why.find("a.jpg"), std::string::npos) << why;
   Image img{3, 2, std::vector<float>(24, 0.5f)};
   img.aovChannels = {"Z"};
   img.aov = {1, 2, 3, 4, 5, 6};

@@ -191,7 +191,7 @@ TEST(PngWriterTest, IsOneValidZlibStreamAndTheSameBytesForAnyThreadCount) {
     std::string bytes[2];
     int k = 0;
     for (int threads : {1, 3}) {
-      const fs::path path = dir / ("t" + std::to_string(threads) + ".png");
+      const fs::path path = dir / std::string("t").append(std::to_string(threads)).append(".png");
       std::string error;
       tbb::task_arena arena(threads);
       bool ok = false;
@@ -222,6 +222,25 @@ TEST(PngWriterTest, IsOneValidZlibStreamAndTheSameBytesForAnyThreadCount) {
       ++used[size_t(type)];
     }
     EXPECT_GT(std::count_if(used.begin(), used.end(), [](int n) { return n > 0; }), 1);
+
+    // Other zlib levels (0 stored, 9 the default strategy): other bytes, the same filtered
+    // rows once inflated (filters do not depend on the level).
+    raw.resize(got);
+    for (int level : {0, 9}) {
+      const fs::path path = dir / std::string("level").append(std::to_string(level)).append(".png");
+      std::string error;
+      ASSERT_TRUE(WritePng(path.string(), img, TestMetadata(), bits, level, &error)) << error;
+      std::vector<std::string> other;
+      const std::string s = IdatStream(FileBytes(path), &other);
+      std::vector<Bytef> back(rawSize + 1);
+      uLongf n = uLongf(back.size());
+      ASSERT_EQ(
+          uncompress(back.data(), &n, reinterpret_cast<const Bytef*>(s.data()), uLong(s.size())),
+          Z_OK)
+          << "level " << level;
+      back.resize(n);
+      EXPECT_TRUE(back == raw) << "level " << level;
+    }
   }
 }
 
