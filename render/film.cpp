@@ -43,6 +43,13 @@ bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
       t.xTable_[i] = std::isfinite(wx) ? wx : 0.0f;
       t.yTable_[i] = std::isfinite(wy) ? wy : 0.0f;
     }
+    // The same tables with a pixel of zeros before and zeros after up to 2m+1 pixels, so that
+    // every tap Taps() reads is in range (see there) and it needs no bounds test.
+    const size_t padded = size_t(2 * t.margin_ + 2) * kCells1DPerPixel;
+    t.xTaps_.assign(padded, 0.0f);
+    t.yTaps_.assign(padded, 0.0f);
+    std::copy(t.xTable_.begin(), t.xTable_.end(), t.xTaps_.begin() + kCells1DPerPixel);
+    std::copy(t.yTable_.begin(), t.yTable_.end(), t.yTaps_.begin() + kCells1DPerPixel);
   }
   *out = std::move(t);
   return true;
@@ -74,6 +81,9 @@ void WriteNormalized(float sumW, float sumA, glm::vec3 sumC, float* out) {
 
 // One output pixel of a separable filter: Σw, Σw·α, Σw·c over the (2m+1)² sample pixels
 // around it, each sample's weight the product of its two 1-D factors toward this pixel.
+// kFull: every sample in reach is a hit, so Σw·α = Σw·1 = Σw exactly (the same products
+// summed in the same order) and the α sums are skipped.
+template <bool kFull>
 void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, int taps, int qx0,
                            int qy0, float* out) {
   float w[kLanes] = {}, a[kLanes] = {}, r[kLanes] = {}, g[kLanes] = {}, b[kLanes] = {};
@@ -93,7 +103,7 @@ void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, in
         for (int l = 0; l < kLanes; ++l) {
           const float ww = wx[s0 + l] * wy[s0 + l];
           w[l] += ww;
-          a[l] += ww * hit[s0 + l];
+          if (!kFull) a[l] += ww * hit[s0 + l];
           r[l] += ww * cr[s0 + l];
           g[l] += ww * cg[s0 + l];
           b[l] += ww * cb[s0 + l];
@@ -104,7 +114,7 @@ void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, in
   float sumW = 0.0f, sumA = 0.0f, sumR = 0.0f, sumG = 0.0f, sumB = 0.0f;
   for (int l = 0; l < kLanes; ++l) {
     sumW += w[l];
-    sumA += a[l];
+    sumA += kFull ? w[l] : a[l];
     sumR += r[l];
     sumG += g[l];
     sumB += b[l];
@@ -151,10 +161,19 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
 
   // Which sample pixels have any hit: pixels with none in reach are background (0).
   const size_t samplePixels = size_t(r.width) * r.height;
+  // 1: some sample hit, 2: all did.
   sc.pixelHit.assign(samplePixels, 0);
-  for (size_t q = 0, k = 0; q < samplePixels; ++q)
-    for (int s = 0; s < spp; ++s, ++k)
-      if (samples.id[k] != kNoHit) sc.pixelHit[q] = 1;
+  for (size_t q = 0, k = 0; q < samplePixels; ++q) {
+    int hits = 0;
+    for (int s = 0; s < spp; ++s, ++k) hits += samples.id[k] != kNoHit;
+    sc.pixelHit[q] = hits == spp ? 2 : hits > 0 ? 1 : 0;
+  }
+  auto full = [&](int px, int py) {
+    for (int qy = py - m; qy <= py + m; ++qy)
+      for (int qx = px - m; qx <= px + m; ++qx)
+        if (sc.pixelHit[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)] != 2) return false;
+    return true;
+  };
   auto background = [&](int px, int py) {
     for (int qy = py - m; qy <= py + m; ++qy)
       for (int qx = px - m; qx <= px + m; ++qx)
@@ -233,7 +252,11 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
       if (!sc.filtered[size_t(py - y0) * outW + (px - x0)]) {
         out[0] = out[1] = out[2] = out[3] = 0.0f;
       } else if (separable) {
-        ResolveSeparablePixel(sc, r.width, slots, taps, px - m - r.x0, py - m - r.y0, out);
+        const int qx0 = px - m - r.x0, qy0 = py - m - r.y0;
+        if (full(px, py))
+          ResolveSeparablePixel<true>(sc, r.width, slots, taps, qx0, qy0, out);
+        else
+          ResolveSeparablePixel<false>(sc, r.width, slots, taps, qx0, qy0, out);
       } else {
         ResolveGeneralPixel(samples, colour, filter, px, py, out);
       }

@@ -34,17 +34,17 @@ class FilterTable {
   /// out[(e + Margin())·stride] = X(e − ½ + offset), its weight toward the pixel e whole pixels
   /// before its own (left or above), e = −Margin()..Margin(). One table lookup per tap.
   void TapsX(float offset, float* out, size_t stride) const {
-    Taps(xTable_, &offset, 1, out, stride);
+    Taps(xTaps_, &offset, 1, out, stride);
   }
   void TapsY(float offset, float* out, size_t stride) const {
-    Taps(yTable_, &offset, 1, out, stride);
+    Taps(yTaps_, &offset, 1, out, stride);
   }
   /// The taps of `count` ≤ 64 samples at once: out[e·stride + s] is tap e of sample s.
   void TapsX(const float* offsets, int count, float* out, size_t stride) const {
-    Taps(xTable_, offsets, count, out, stride);
+    Taps(xTaps_, offsets, count, out, stride);
   }
   void TapsY(const float* offsets, int count, float* out, size_t stride) const {
-    Taps(yTable_, offsets, count, out, stride);
+    Taps(yTaps_, offsets, count, out, stride);
   }
   /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
   int Margin() const { return margin_; }
@@ -71,22 +71,28 @@ class FilterTable {
     const int i = int(f);
     return i - int(f < float(i));
   }
-  void Taps(const std::vector<float>& t, const float* offsets, int count, float* out,
+  // `padded` is a 1-D table with kCells1DPerPixel zeros before it and zeros after it up to
+  // (2m+2)·kCells1DPerPixel entries. With m = ceil(r − ½), the shift −½ − m + r lies in
+  // (−1, 0], so for an offset in [0,1) the first cell is in [−kCells1DPerPixel,
+  // kCells1DPerPixel) and the last, 2m pixels on, below (2m+1)·kCells1DPerPixel: every read
+  // is in the padded range, and cells past the filter read 0 as they should.
+  void Taps(const std::vector<float>& padded, const float* offsets, int count, float* out,
             size_t stride) const {
-    const float shift = -0.5f - float(margin_) + radius_;
+    // (offset − ½ − m + r) evaluated left to right, as every earlier version did: the cell a
+    // sample falls in, and so the image, must not depend on how the sum is grouped.
+    const float m = float(margin_);
     int first[64];
-    for (int s = 0; s < count; ++s) first[s] = Floor((offsets[s] + shift) * kCells1DPerPixel);
-    const int size = int(t.size());
+    for (int s = 0; s < count; ++s)
+      first[s] = Floor((offsets[s] - 0.5f - m + radius_) * kCells1DPerPixel) + kCells1DPerPixel;
+    const float* const t = padded.data();
     for (int e = 0; e <= 2 * margin_; ++e) {
       float* row = out + size_t(e) * stride;
-      for (int s = 0; s < count; ++s) {
-        const int i = first[s] + e * kCells1DPerPixel;
-        row[s] = i >= 0 && i < size ? t[size_t(i)] : 0.0f;
-      }
+      for (int s = 0; s < count; ++s) row[s] = t[first[s] + e * kCells1DPerPixel];
     }
   }
   bool separable_ = false;
   std::vector<float> xTable_, yTable_;
+  std::vector<float> xTaps_, yTaps_;  // the same, padded for Taps
   float radius_ = 0.5f;
   int margin_ = 0;
   int size_ = 0;  // cells per side
@@ -98,7 +104,7 @@ struct FilmScratch {
   /// Separable filters: each sample's 1-D weights per tap, and its coverage and colour, in
   /// slots padded per sample pixel to whole vector lanes (film.cpp has the layout).
   std::vector<float> wx, wy, alpha, red, green, blue;
-  std::vector<uint8_t> pixelHit;   ///< per sample pixel: any sample hit
+  std::vector<uint8_t> pixelHit;   ///< per sample pixel: 0 no sample hit, 1 some, 2 all
   std::vector<uint8_t> pixelUsed;  ///< per sample pixel: read by a filtered output pixel
   std::vector<uint8_t> filtered;   ///< per output pixel: not background (a hit within reach)
 };
