@@ -9,6 +9,7 @@ target_sources(render PRIVATE
   rasterizer.cpp
   film.cpp
   sample_shading.cpp
+  exact_hits.cpp
   renderer.cpp
   image_io.cpp
 )

@@ -148,7 +148,10 @@ std::string DescribeRender(const RenderOptions& o) {
     << strata * strata << " samples/pixel, filter " << o.filter;
   if (o.filterWidth > 0.0f) s << " width " << o.filterWidth;
   s << ", shading rate " << o.shadingRate << " px, shaded per "
-    << (ShadesPerPixel(o.mode, o.shade) ? "pixel" : "sample") << ", seed " << o.seed;
+    << (ShadesPerPixel(o.mode, o.shade) ? "pixel" : "sample");
+  if (o.exactHits && (o.mode == RenderMode::Phong || o.mode == RenderMode::Normals))
+    s << ", exact hits";
+  s << ", seed " << o.seed;
   if (ModeShadesMesh(o.mode))
     s << ", mesh normals " << NormalMethodName(o.meshNormals) << " at level " << o.meshLevel;
   return s.str();

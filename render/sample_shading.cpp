@@ -1,6 +1,8 @@
 // The shading pass: group by patch, batch-evaluate, exact normals to world, Phong or a view.
 #include "render/sample_shading.h"
 
+#include "render/exact_hits.h"
+
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
@@ -202,6 +204,7 @@ bool MakeShadingSetup(const Scene& scene, const Camera& camera, const RenderOpti
   s = ShadingSetup{};
   s.mode = options.mode;
   s.shade = options.shade;
+  s.exactHits = options.exactHits;
   s.scene = &scene;
   s.camera = &camera;
   for (const Light& l : lights) s.lights.push_back(PrepareLight(l));
@@ -347,27 +350,42 @@ int64_t ShadeSamples(const TileSamples& samples, std::span<const DicedPatch* con
     // The shading points: one per sample, or one per pixel (the mean (u,v) of this patch's
     // samples there; `order` is sorted by k, so a pixel's samples are consecutive). Shading
     // point i colours the samples order[runStart[i] .. runStart[i+1]).
+    // With exact hits, also the mean raster position of those samples, the target.
+    const bool exact = setup.exactHits && !mesh;
+    const SampleRegion& region = samples.region;
     sc.uv.clear();
+    sc.targets.clear();
     sc.runStart.clear();
     for (uint32_t i = b; i < e;) {
       const uint32_t pixel = sc.order[i] / uint32_t(spp);
       uint32_t j = i;
       glm::dvec2 sum(0.0);
+      glm::dvec3 where(0.0);
       do {
         const uint32_t k = sc.order[j];
         sum += glm::dvec2(samples.u[k], samples.v[k]);
+        if (exact) where += glm::dvec3(samples.x[k], samples.y[k], samples.depth[k]);
         ++j;
       } while (perPixel && j < e && sc.order[j] / uint32_t(spp) == pixel);
       sc.runStart.push_back(i - b);
       sc.uv.push_back(sum / double(j - i));
+      if (exact) {
+        const glm::dvec3 origin(region.x0 + int(pixel % uint32_t(region.width)),
+                                region.y0 + int(pixel / uint32_t(region.width)), 0.0);
+        sc.targets.push_back(origin + where / double(j - i));
+      }
       i = j;
     }
     sc.runStart.push_back(count);
     const size_t points = sc.uv.size();
 
-    // One batched evaluation per patch.
+    // One batched evaluation per patch (after the Newton steps of exact hits).
     sc.eval.resize(points);
-    obj.surface->Evaluate(dp.patch, sc.uv, sc.eval);
+    if (exact)
+      RefineToRaster(*obj.surface, dp.patch, obj.worldFromObject, camera, sc.targets, sc.uv,
+                     sc.eval, kExactHitSteps);
+    else
+      obj.surface->Evaluate(dp.patch, sc.uv, sc.eval);
     const glm::dmat3& nm = setup.normalFromObject[dp.object];
     for (size_t i = 0; i < points; ++i) {
       const uint32_t k = sc.order[b + sc.runStart[i]];

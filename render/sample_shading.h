@@ -74,6 +74,7 @@ double ErrorAngleDegrees(const glm::dvec3& a, const glm::dvec3& b);
 struct ShadingSetup {
   RenderMode mode = RenderMode::Phong;
   ShadeFrequency shade = ShadeFrequency::PerPixel;
+  bool exactHits = false;  ///< RenderOptions::exactHits (render/exact_hits.h)
   const Scene* scene = nullptr;
   const Camera* camera = nullptr;
   std::vector<PreparedLight> lights;
@@ -105,6 +106,7 @@ struct ShadingScratch {
   std::vector<uint32_t> start, cursor, order;
   std::vector<uint32_t> runStart;  ///< per shading point, its first sample in the patch's run
   std::vector<glm::dvec2> uv;
+  std::vector<glm::dvec3> targets;  ///< per shading point: its samples' mean (x, y, depth)
   std::vector<SurfaceSample> eval;
 };
 

@@ -97,6 +97,9 @@ struct RenderOptions {
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
   int threads = 0;    ///< 0: all cores
   ShadeFrequency shade = ShadeFrequency::PerPixel;
+  /// Phong and Normals modes: move each shading point's (u,v) by Newton steps onto the surface
+  /// point that projects exactly onto its samples' (mean) position (render/exact_hits.h).
+  bool exactHits = false;
   /// The mesh modes (facet, gouraud, phong-mesh, error) shade from a NormalMesh of each object:
   /// meshLevel × meshLevel cells per patch, vertex normals by meshNormals. Visibility still
   /// comes from the fine dicing; only the normal (or Gouraud's colour) comes from the mesh.

@@ -46,6 +46,7 @@ struct RenderArgs {
   std::optional<float> filterWidth;
   std::optional<double> shadingRate;
   std::string shade;
+  bool exactHits = false;
   std::optional<uint32_t> seed;
   std::optional<int> threads;
   std::string normals;
@@ -142,6 +143,7 @@ int RunRender(const RenderArgs& args) {
   if (!args.shade.empty())
     options.shade =
         args.shade == "per-sample" ? ShadeFrequency::PerSample : ShadeFrequency::PerPixel;
+  if (args.exactHits) options.exactHits = true;
   if (args.seed) options.seed = *args.seed;
   if (args.threads) options.threads = *args.threads;
   if (!args.normals.empty()) options.meshNormals = *ParseNormalMethod(args.normals);  // CLI11
@@ -330,6 +332,11 @@ CommandRunner AddRenderCommand(CLI::App& app) {
                   "per pixel and visible patch at the mean (u,v) of its samples, or per-sample "
                   "(default per-pixel; the mesh modes always shade per sample)")
       ->check(CLI::IsMember({"per-pixel", "per-sample"}));
+  cmd->add_flag("--exact-hits", args->exactHits,
+                "phong, normals: move each shading point by Newton steps onto the surface point "
+                "that projects exactly onto its samples' position, instead of the micropolygon's "
+                "interpolated (u,v) (two Newton steps: about 1.7x the shading cost, +16% for the "
+                "default teapot)");
   cmd->add_option("--seed", args->seed, "Seed of the sample jitter (default 0)");
   cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));

@@ -25,6 +25,7 @@ target_sources(unit_tests PRIVATE
   render_test.cpp
   render_invariants_test.cpp
   occlusion_test.cpp
+  exact_hits_test.cpp
   image_io_test.cpp
   aov_test.cpp
 )
