@@ -10,6 +10,7 @@
 #include "render/aov.h"
 #include "render/camera.h"
 #include "render/image_io.h"
+#include "render/oiio_module.h"
 #include "render/renderer.h"
 #include "render/scene_file.h"
 #include "shading/materials.h"
@@ -229,6 +230,11 @@ int RunRender(const RenderArgs& args) {
                   "applies to .png and .tif");
     writeOptions.bits = *args.bits;
   }
+  // The format is known and, for EXR and TIFF, OpenImageIO's module loads: refused now rather
+  // than after the render. The error mode's colour bar needs the module for its text too.
+  if (!CanWriteImageFormat(output, &error)) return Fail(error);
+  if (options.mode == RenderMode::Error && options.errorColorBar && !LoadOiioModule(&error))
+    return Fail(output + ": the error mode's colour bar needs " + error);
 
   RenderStats stats;
   // A bar on stderr for renders over a second, when it is a terminal and not --quiet.
