@@ -341,8 +341,8 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_flag("--exact-hits", args->exactHits,
                 "phong, normals: move each shading point by Newton steps onto the surface point "
                 "that projects exactly onto its samples' position, instead of the micropolygon's "
-                "interpolated (u,v) (two Newton steps: about 1.7x the shading cost, +16% for the "
-                "default teapot)");
+                "interpolated (u,v) (two Newton steps: about +15% CPU time for the default "
+                "teapot)");
   cmd->add_option("--seed", args->seed, "Seed of the sample jitter (default 0)");
   cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));
