@@ -227,6 +227,12 @@ bool Hidden(TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
   return true;
 }
 
+// floor(x) as an int, x first clamped to [lo, hi]: raster coordinates of points near the eye
+// plane can be far outside int's range, where the conversion would be undefined.
+int PixelIndex(float x, float lo, float hi) {
+  return int(std::floor(std::clamp(x, lo, hi)));
+}
+
 void MarkStale(TileSamples& ts, int i0, int i1, int j0, int j1) {
   constexpr int kB = TileSamples::kOcclusionBlock;
   for (int bj = j0 / kB; bj <= j1 / kB; ++bj)
@@ -252,10 +258,10 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
   for (const MicropolygonChunk& c : patch.chunks) {
     if (c.x1 < fx0 || c.y1 < fy0 || c.x0 >= fx1 || c.y0 >= fy1) continue;
     // The chunk's pixels in the tile.
-    const int ci0 = std::max(0, int(std::floor(c.x0)) - r.x0);
-    const int ci1 = std::min(r.width - 1, int(std::floor(c.x1)) - r.x0);
-    const int cj0 = std::max(0, int(std::floor(c.y0)) - r.y0);
-    const int cj1 = std::min(r.height - 1, int(std::floor(c.y1)) - r.y0);
+    const int ci0 = PixelIndex(c.x0, fx0, fx1) - r.x0;
+    const int ci1 = std::min(r.width - 1, PixelIndex(c.x1, fx0, fx1) - r.x0);
+    const int cj0 = PixelIndex(c.y0, fy0, fy1) - r.y0;
+    const int cj1 = std::min(r.height - 1, PixelIndex(c.y1, fy0, fy1) - r.y0);
     if (ci0 > ci1 || cj0 > cj1) continue;
     if (ts.occlusionCulling) {
       // No sample of the chunk is nearer than z0 by more than the barycentric slack lets the
@@ -275,10 +281,10 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
       const float minY = std::min({A.y, B.y, C.y}), maxY = std::max({A.y, B.y, C.y});
       if (maxX < fx0 || maxY < fy0 || minX >= fx1 || minY >= fy1) continue;
       // Pixel range, tile-local.
-      const int i0 = std::max(0, int(std::floor(minX)) - r.x0);
-      const int i1 = std::min(r.width - 1, int(std::floor(maxX)) - r.x0);
-      const int j0 = std::max(0, int(std::floor(minY)) - r.y0);
-      const int j1 = std::min(r.height - 1, int(std::floor(maxY)) - r.y0);
+      const int i0 = PixelIndex(minX, fx0, fx1) - r.x0;
+      const int i1 = std::min(r.width - 1, PixelIndex(maxX, fx0, fx1) - r.x0);
+      const int j0 = PixelIndex(minY, fy0, fy1) - r.y0;
+      const int j1 = std::min(r.height - 1, PixelIndex(maxY, fy0, fy1) - r.y0);
       if (i0 > i1 || j0 > j1) continue;
       // Everything is relative to vertex A, from differences of global floats, so a sample's
       // result does not depend on which tile computes it (bit-identical for any tiling).
