@@ -1,6 +1,7 @@
 // Image output: EXR round trip exact (with AOV channels), PNG/TIFF sRGB-encoded at 8 and 16
 // bits, render settings in the metadata, failed writes leave nothing behind.
 #include "render/image_io.h"
+#include "tests/test_output.h"
 
 #include <gtest/gtest.h>
 
@@ -16,12 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(PATCHLIGHT_TEST_OUTPUT_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using test::FreshDir;
 
 Image RandomImage(int w, int h, uint32_t seed) {
   std::mt19937 rng(seed);

@@ -3,6 +3,7 @@
 // that writes PNG, and EXR/TIFF still written through it.
 #include "render/oiio_module.h"
 #include "render/image_io.h"
+#include "tests/test_output.h"
 
 #include <gtest/gtest.h>
 
@@ -31,12 +32,7 @@ class ModuleEnvironment : public testing::Environment {
 [[maybe_unused]] testing::Environment* const kModuleEnvironment =
     testing::AddGlobalTestEnvironment(new ModuleEnvironment);
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(PATCHLIGHT_TEST_OUTPUT_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using test::FreshDir;
 
 std::string FileText(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

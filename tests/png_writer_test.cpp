@@ -4,6 +4,7 @@
 #include "render/png_writer.h"
 #include "render/image_encode.h"
 #include "render/image_io.h"
+#include "tests/test_output.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -24,12 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(PATCHLIGHT_TEST_OUTPUT_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using test::FreshDir;
 
 std::string FileBytes(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
