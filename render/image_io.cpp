@@ -117,7 +117,8 @@ bool WriteImage(const std::string& path, const Image& image, const ImageMetadata
   const std::string temp = TempPath(target);
   std::string why;
   const bool ok = format == "png"
-                      ? WritePng(temp, image, metadata, options.bits, options.pngCompression, &why)
+                      ? WritePng(temp, image, metadata, options.bits, options.pngCompression,
+                                 options.threads, &why)
                       : module->Write(temp, format, image, metadata, options.bits, &why);
   std::error_code ec;
   if (!ok) {

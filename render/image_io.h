@@ -59,6 +59,7 @@ struct ImageWriteOptions {
   /// in ~90 ms, plus ~0.5 s to load OpenImageIO).
   /// Levels 6–9 use zlib's default strategy: smaller files, slower (level 6: 280 KB, ~75 ms).
   int pngCompression = 4;
+  int threads = 0;  ///< PNG: threads compressing strips (0: all cores), like RenderOptions'
 };
 
 /// Rows converted and written per write_scanlines call (a 3840-wide 16-bit RGBA strip of 64

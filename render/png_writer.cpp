@@ -254,7 +254,7 @@ struct FileCloser {
 }  // namespace
 
 bool WritePng(const std::string& path, const Image& image, const ImageMetadata& metadata, int bits,
-              int compression, std::string* error) {
+              int compression, int threads, std::string* error) {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -282,15 +282,18 @@ bool WritePng(const std::string& path, const Image& image, const ImageMetadata& 
   tbb::enumerable_thread_specific<Scratch> scratch;
   const int strips = (image.height + kPngStripRows - 1) / kPngStripRows;
   // A few strips per thread at a time: all threads busy, memory bounded by the batch.
-  const int batch = std::max(4, 2 * tbb::this_task_arena::max_concurrency());
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  const int batch = std::max(4, 2 * arena.max_concurrency());
   uLong adler = 1;
   std::vector<Strip> done(size_t(std::min(batch, strips)));
   for (int first = 0; first < strips; first += batch) {
     const int count = std::min(batch, strips - first);
-    tbb::parallel_for(0, count, [&](int i) {
-      const int s = first + i;
-      const int y0 = s * kPngStripRows, y1 = std::min(image.height, y0 + kPngStripRows);
-      done[size_t(i)] = encoder.Encode(y0, y1, s == strips - 1, scratch.local());
+    arena.execute([&] {
+      tbb::parallel_for(0, count, [&](int i) {
+        const int s = first + i;
+        const int y0 = s * kPngStripRows, y1 = std::min(image.height, y0 + kPngStripRows);
+        done[size_t(i)] = encoder.Encode(y0, y1, s == strips - 1, scratch.local());
+      });
     });
     for (int i = 0; i < count; ++i) {
       Strip& s = done[size_t(i)];

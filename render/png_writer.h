@@ -32,8 +32,9 @@ namespace patchlight {
 inline constexpr int kPngStripRows = 32;
 
 /// Writes `image` (linear, premultiplied RGBA) to `path` as a PNG with `bits` (8 or 16) per
-/// channel at zlib level `compression` (0–9, clamped). No AOVs (the caller checks).
+/// channel at zlib level `compression` (0–9, clamped), strips compressed on `threads` threads
+/// (0: all cores; the file is the same for any count). No AOVs (the caller checks).
 bool WritePng(const std::string& path, const Image& image, const ImageMetadata& metadata, int bits,
-              int compression, std::string* error);
+              int compression, int threads, std::string* error);
 
 }  // namespace patchlight

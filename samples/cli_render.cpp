@@ -224,6 +224,7 @@ int RunRender(const RenderArgs& args) {
                   "only RGBA)");
   }
   ImageWriteOptions writeOptions;
+  writeOptions.threads = options.threads;
   if (args.bits) {
     if (floatOutput)
       return Fail("--bits: " + output + ": EXR is always written as 32-bit float; --bits " +

@@ -8,7 +8,6 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
-#include <tbb/task_arena.h>
 #include <zlib.h>
 
 #include <cmath>
@@ -189,10 +188,7 @@ TEST(PngWriterTest, IsOneValidZlibStreamAndTheSameBytesForAnyThreadCount) {
     for (int threads : {1, 3}) {
       const fs::path path = dir / std::string("t").append(std::to_string(threads)).append(".png");
       std::string error;
-      tbb::task_arena arena(threads);
-      bool ok = false;
-      arena.execute([&] { ok = WritePng(path.string(), img, TestMetadata(), bits, 4, &error); });
-      ASSERT_TRUE(ok) << error;
+      ASSERT_TRUE(WritePng(path.string(), img, TestMetadata(), bits, 4, threads, &error)) << error;
       bytes[k++] = FileBytes(path);
     }
     EXPECT_TRUE(bytes[0] == bytes[1]) << bits << " bits: 1 and 3 threads wrote different files";
@@ -225,7 +221,7 @@ TEST(PngWriterTest, IsOneValidZlibStreamAndTheSameBytesForAnyThreadCount) {
     for (int level : {0, 9}) {
       const fs::path path = dir / std::string("level").append(std::to_string(level)).append(".png");
       std::string error;
-      ASSERT_TRUE(WritePng(path.string(), img, TestMetadata(), bits, level, &error)) << error;
+      ASSERT_TRUE(WritePng(path.string(), img, TestMetadata(), bits, level, 0, &error)) << error;
       std::vector<std::string> other;
       const std::string s = IdatStream(FileBytes(path), &other);
       std::vector<Bytef> back(rawSize + 1);
@@ -275,10 +271,10 @@ TEST(PngWriterTest, ErrorsAreOneLineAndLeaveNoFile) {
   const fs::path dir = FreshDir("png_writer_errors");
   const Image img = TestImage(4, 4, 1);
   std::string error;
-  EXPECT_FALSE(WritePng((dir / "no" / "a.png").string(), img, {}, 8, 4, &error));
+  EXPECT_FALSE(WritePng((dir / "no" / "a.png").string(), img, {}, 8, 4, 0, &error));
   EXPECT_NE(error.find("cannot create the file"), std::string::npos) << error;
   EXPECT_EQ(error.find('\n'), std::string::npos) << error;
-  EXPECT_FALSE(WritePng((dir / "b.png").string(), img, {}, 12, 4, &error));
+  EXPECT_FALSE(WritePng((dir / "b.png").string(), img, {}, 12, 4, 0, &error));
   EXPECT_NE(error.find("8 or 16"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(dir / "b.png"));
 }
