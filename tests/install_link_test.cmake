@@ -112,6 +112,18 @@ endif()
 run_step("build link_example" _out "${CMAKE_COMMAND}" --build "${_sample_build}")
 run_step("run link_example" _run "${_sample_build}/link_example" "${_image}")
 
+# Fails unless `path`, written by `writer`, exists and is not empty; its size goes to `out`.
+function(expect_nonempty_file path writer out)
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "${writer} wrote no ${path}")
+  endif()
+  file(SIZE "${path}" _size)
+  if(_size EQUAL 0)
+    message(FATAL_ERROR "${path} is empty")
+  endif()
+  set(${out} ${_size} PARENT_SCOPE)
+endfunction()
+
 # 4. What it printed and wrote.
 foreach(_expect "P(0.25,0.5) = (" "N(0.25,0.5) = (" "defined=1" "builtin:teapot: 32 patches"
                 "rendered 160x120" "wrote ${_image}")
@@ -120,13 +132,7 @@ foreach(_expect "P(0.25,0.5) = (" "N(0.25,0.5) = (" "defined=1" "builtin:teapot:
     message(FATAL_ERROR "link_example's output lacks '${_expect}':\n${_run}")
   endif()
 endforeach()
-if(NOT EXISTS "${_image}")
-  message(FATAL_ERROR "link_example wrote no ${_image}")
-endif()
-file(SIZE "${_image}" _bytes)
-if(_bytes EQUAL 0)
-  message(FATAL_ERROR "${_image} is empty")
-endif()
+expect_nonempty_file("${_image}" "link_example" _bytes)
 message(STATUS "link_example:\n${_run}image: ${_bytes} bytes")
 
 # 5. The module, through the installed program alone: no environment variable pointing at the
@@ -135,13 +141,7 @@ set(_exr "${_work}/installed.exr")
 run_step("installed patchlight writes an .exr through the module" _out
          "${CMAKE_COMMAND}" -E env --unset=PATCHLIGHT_OIIO_MODULE
          "${_prefix}/bin/patchlight" render builtin:teapot --size 32x24 -q -o "${_exr}")
-if(NOT EXISTS "${_exr}")
-  message(FATAL_ERROR "the installed patchlight wrote no ${_exr}")
-endif()
-file(SIZE "${_exr}" _bytes)
-if(_bytes EQUAL 0)
-  message(FATAL_ERROR "${_exr} is empty")
-endif()
+expect_nonempty_file("${_exr}" "the installed patchlight" _bytes)
 run_step("ldd of the installed program" _ldd ldd "${_prefix}/bin/patchlight")
 string(FIND "${_ldd}" "OpenImageIO" _at)
 if(NOT _at EQUAL -1)
