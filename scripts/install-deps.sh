@@ -22,6 +22,8 @@ packages=(
   fonts-dejavu-core   # the font OpenImageIO's render_text uses for labels
   python3 python3-matplotlib  # convergence plots of the normal study; the bad-input runner
   clang libclang-rt-14-dev    # libFuzzer and sanitizer runtimes for make fuzz (clang++ -fsanitize=fuzzer)
+  openmpi-bin libopenmpi-dev  # Open MPI: mpirun -np N patchlight render/study, and its ctest cases
+  slurmctld slurmd slurm-client munge  # a one-node Slurm on 127.0.0.1 for the samples/cluster test
 )
 
 missing=()
