@@ -12,10 +12,12 @@ target_sources(render PRIVATE
   exact_hits.cpp
   renderer.cpp
 )
-# scene/: scene files (JSON), layered render settings, and the framing of a scene that names no
-# camera.
+# scene/: scene files (JSON), layered render settings, the framing of a scene that names no
+# camera, and animated cameras (the frames of --frames).
 target_sources(render PRIVATE
   scene/scene_file.cpp
+  scene/camera_path.cpp
+  scene/camera_path_reader.cpp
   scene/render_settings.cpp
   scene/framing.cpp
 )

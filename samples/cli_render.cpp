@@ -6,6 +6,7 @@
 // are framed from a three-quarter view above; without lights a key and a fill light are placed
 // relative to that camera.
 #include "samples/cli.h"
+#include "samples/cli_frames.h"
 #include "samples/cli_model.h"
 #include "samples/cli_shorthands.h"
 #include "samples/progress_bar.h"
@@ -17,6 +18,7 @@
 #include "render/limits.h"
 #include "render/post/error_map.h"
 #include "render/renderer.h"
+#include "render/scene/camera_path.h"
 #include "render/scene/render_settings.h"
 #include "render/scene/scene_file.h"
 #include "shading/materials.h"
@@ -31,6 +33,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <span>
 #include <system_error>
 
 namespace patchlight {
@@ -63,6 +66,8 @@ struct RenderArgs {
   bool quiet = false;
   std::string aovs;
   std::optional<int> bits;
+  std::string frames;  // --frames A-B[:STEP]; empty: frame 0 to the output as named
+  bool skipExisting = false;
 };
 
 // The flags of RenderOptions' fields.
@@ -262,6 +267,62 @@ void PrintSummary(const std::string& output, const RenderOptions& options, const
                  options.meshLevel);
 }
 
+// What every frame of one run shares.
+struct FrameInputs {
+  const RenderArgs& args;
+  const SceneFile& file;
+  const RenderSettings& commandLine;
+  std::span<const std::shared_ptr<const PatchSet>> surfaces;
+  const std::vector<std::string>& inputs;  // files the image must not overwrite
+};
+
+// One frame, resolved and checked: what it renders and how it is written.
+struct PreparedFrame {
+  FrameJob job;
+  std::optional<ResolvedRender> render;
+  ImageWriteOptions writeOptions;
+};
+
+// Resolves frame `job.frame` (ResolveFrame) and checks its camera and its output: never over
+// one of the inputs, and in a format that holds the image.
+bool PrepareFrame(const FrameInputs& in, const FrameJob& job, PreparedFrame* frame,
+                  std::string* error) {
+  frame->job = job;
+  frame->render =
+      ResolveFrame(in.file, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
+  if (!frame->render || !CheckLookAt(frame->render->scene.camera, in.args.up, error)) return false;
+  for (const std::string& input : in.inputs)
+    if (SamePath(job.output, input)) {
+      *error = job.output + ": refusing to write the image over an input file";
+      return false;
+    }
+  frame->writeOptions = ImageWriteOptions{};
+  return CheckOutputFormat(job.output, frame->render->options, in.args.bits, &frame->writeOptions,
+                           error);
+}
+
+// Renders a prepared frame, then writes the image with its settings (and, with --frames, its
+// frame number); returns the exit status.
+int RenderFrame(const FrameInputs& in, const PreparedFrame& frame) {
+  std::string error;
+  const ResolvedRender& render = *frame.render;
+  const std::string& output = frame.job.output;
+  RenderResult result = RenderImage(render, in.args.quiet, &error);
+  if (!result) return Fail(error);
+  // The error mode's pixels are angles: the heat map and its colour bar are drawn after.
+  if (render.options.mode == RenderMode::Error &&
+      !ColourErrorRender(render.options, &result, &error))
+    return Fail(output + ": " + error);
+  ImageMetadata metadata = Metadata(render, result.camera, in.file, in.args.model.model);
+  if (!in.args.frames.empty()) metadata.attributes.push_back({"patchlight:frame", frame.job.frame});
+  const auto writeStart = std::chrono::steady_clock::now();
+  if (!WriteImage(output, result.image, metadata, frame.writeOptions, &error)) return Fail(error);
+  const double writeSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
+  if (!in.args.quiet) PrintSummary(output, render.options, result.stats, writeSeconds);
+  return 0;
+}
+
 int RunRender(const RenderArgs& args) {
   std::string error;
   const std::string& input = args.model.model;
@@ -269,42 +330,40 @@ int RunRender(const RenderArgs& args) {
   // 1. The settings: the scene file's layer (or none, for one model), the command line's over it.
   std::optional<RenderSettings> commandLine = CommandLineLayer(args, &error);
   if (!commandLine) return Fail(error);
+  std::vector<int> frames{0};  // without --frames, frame 0 to the output as named
+  if (!args.frames.empty() && (frames = ParseFrameRange(args.frames, &error)).empty())
+    return Fail(error);
   std::optional<SceneFile> file = ReadInput(input, &error);
   if (!file) return Fail(error);
   RenderSettings settings = file->settings;
   settings.Overlay(*commandLine);
 
-  // 2. The models, then the scene and options they and the settings resolve to.
+  // 2. The models, once for every frame.
   std::vector<std::shared_ptr<const PatchSet>> surfaces;
   std::vector<std::string> inputs{input};
   if (!LoadSurfaces(*file, args.model.scheme, &surfaces, &inputs, &error)) return Fail(error);
-  const ResolvedRender render = Resolve(settings, file->materials, file->objects, surfaces);
-  if (!CheckLookAt(render.scene.camera, args.up, &error)) return Fail(error);
 
-  // 3. Where the image goes: never over one of the inputs, and in a format that holds it.
-  const std::string output = render.output.empty() ? DefaultOutput(input) : render.output;
-  for (const std::string& in : inputs)
-    if (SamePath(output, in))
-      return Fail(output + ": refusing to write the image over an input file");
-  ImageWriteOptions writeOptions;
-  if (!CheckOutputFormat(output, render.options, args.bits, &writeOptions, &error))
-    return Fail(error);
+  // 3. Each frame's output ('#' runs are the frame number only with --frames).
+  const FrameInputs frameInputs{args, *file, *commandLine, surfaces, inputs};
+  const std::string output = settings.output.value_or(DefaultOutput(input));
+  std::vector<FrameJob> jobs{{0, output}};
+  if (!args.frames.empty() && !FrameJobs(frames, output, &jobs, &error)) return Fail(error);
+  const size_t requested = jobs.size();
+  if (args.skipExisting) jobs = MissingFrames(jobs, args.quiet);
 
-  // 4. Render, then write the image with its settings.
-  RenderResult result = RenderImage(render, args.quiet, &error);
-  if (!result) return Fail(error);
-  // The error mode's pixels are angles: the heat map and its colour bar are drawn after.
-  if (render.options.mode == RenderMode::Error &&
-      !ColourErrorRender(render.options, &result, &error))
-    return Fail(output + ": " + error);
-  const RenderStats& stats = result.stats;
-  const auto writeStart = std::chrono::steady_clock::now();
-  if (!WriteImage(output, result.image, Metadata(render, result.camera, *file, input), writeOptions,
-                  &error))
-    return Fail(error);
-  const double writeSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
-  if (!args.quiet) PrintSummary(output, render.options, stats, writeSeconds);
+  // 4. Every frame is checked before the first is rendered, then each is rendered and written.
+  const auto start = std::chrono::steady_clock::now();
+  PreparedFrame prepared;
+  for (const FrameJob& job : jobs)
+    if (!PrepareFrame(frameInputs, job, &prepared, &error)) return Fail(error);
+  for (const FrameJob& job : jobs) {
+    if (!PrepareFrame(frameInputs, job, &prepared, &error)) return Fail(error);
+    if (const int status = RenderFrame(frameInputs, prepared); status != 0) return status;
+  }
+  if (!args.quiet && requested > 1)
+    PrintFramesSummary(
+        int(jobs.size()), int(requested - jobs.size()),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
 }
 
@@ -398,6 +457,13 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--bits", args->bits,
                   "Bits per channel of .png and .tif: 8 or 16 (default 8; .exr is float)")
       ->check(CLI::IsMember(std::vector<int>{8, 16}));
+  cmd->add_option("--frames", args->frames,
+                  "Frames A-B[:STEP] (or one frame A) of the scene's camera animation, each to "
+                  "the output with its runs of '#' replaced by the zero-padded frame number "
+                  "(e.g. -o turn.####.png); the jitter seed mixes in the frame, frame 0 keeps it");
+  cmd->add_flag("--skip-existing", args->skipExisting,
+                "Skip frames whose output file exists (outputs are written atomically, so an "
+                "existing one is complete)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +

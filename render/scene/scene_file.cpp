@@ -1,18 +1,19 @@
 // Scene files: JSON → a layer of RenderSettings, materials and objects; and the rules a light
 // obeys.
 //
-// nlohmann-json stays inside this file. Its parse exceptions are caught here and turned into
-// the one-line error contract of scene_file.h; nothing is thrown past ReadSceneText.
+// nlohmann-json stays inside render/scene's .cpp files (json_reader.h). Its parse exceptions are
+// caught here and turned into the one-line error contract of scene_file.h; nothing is thrown
+// past ReadSceneText.
 
 #include "render/scene/scene_file.h"
 
 #include "render/filters.h"
 #include "render/limits.h"
+#include "render/scene/json_reader.h"
 #include "shading/materials.h"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -25,10 +26,14 @@
 #include <sstream>
 
 namespace patchlight {
+using detail::Fmt;
+using detail::IsZero;
+using detail::JoinNames;
+using detail::Json;
+using detail::JsonReader;
+using detail::OneLine;
+using detail::PointerToken;
 namespace {
-
-// Keys keep their file order, so materials are numbered as written.
-using Json = nlohmann::ordered_json;
 
 // Subdivision schemes an object may name; the same three the model loader accepts.
 constexpr std::array<std::string_view, 3> kSchemes = {"catmark", "loop", "bilinear"};
@@ -36,45 +41,6 @@ constexpr std::array<std::string_view, 3> kSchemes = {"catmark", "loop", "biline
 template <size_t N>
 bool Contains(const std::array<std::string_view, N>& names, std::string_view name) {
   return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-template <typename Range>
-std::string JoinNames(const Range& names) {
-  std::string out;
-  for (std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
-  return out;
-}
-
-std::string Fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-bool IsZero(glm::dvec3 v) {
-  return v.x == 0.0 && v.y == 0.0 && v.z == 0.0;
-}
-
-// JSON Pointer escaping (RFC 6901): '~' → "~0", '/' → "~1".
-std::string PointerToken(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
-}
-
-// Messages are one line: a string from the file may hold escaped control characters ("\n",
-// "\u001b"), which must not break the line or reach a terminal; each becomes '?'.
-std::string OneLine(std::string s) {
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return s;
 }
 
 // Where a number token (as nlohmann quotes it in "number overflow parsing '1e999'") first
@@ -112,108 +78,10 @@ std::string LineColumn(std::string_view text, size_t pos) {
 }
 
 // Walks one parsed document; the first failure is kept, later calls return false at once.
-class Reader {
+class Reader : public JsonReader {
  public:
   Reader(std::string displayName, std::string baseDir)
-      : name_(std::move(displayName)), baseDir_(std::move(baseDir)) {}
-
-  const std::string& Error() const { return error_; }
-
-  bool Fail(const std::string& path, const std::string& what) {
-    if (error_.empty()) error_ = OneLine(name_ + ": " + (path.empty() ? "/" : path) + ": " + what);
-    return false;
-  }
-
-  // `j` must be an object whose keys are all in `allowed`.
-  bool Keys(const Json& j, const std::string& path,
-            std::initializer_list<std::string_view> allowed) {
-    if (!j.is_object()) return Fail(path, "expected an object");
-    for (const auto& [key, value] : j.items()) {
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        return Fail(path + "/" + PointerToken(key),
-                    "unknown key (expected one of " + JoinNames(allowed) + ")");
-    }
-    return true;
-  }
-
-  bool Number(const Json& j, const std::string& path, double* out) {
-    if (!j.is_number()) return Fail(path, "expected a number");
-    *out = j.get<double>();
-    return true;
-  }
-  bool Number(const Json& j, const std::string& path, float* out) {
-    double d = 0.0;
-    if (!Number(j, path, &d)) return false;
-    if (!std::isfinite(float(d))) return Fail(path, "number out of range, got " + Fmt(d));
-    *out = float(d);
-    return true;
-  }
-  // A number with a lower bound (inclusive or strict) and an optional upper bound.
-  template <typename T>
-  bool Number(const Json& j, const std::string& path, T* out, double lo, bool strict,
-              double hi = INFINITY) {
-    if (!Number(j, path, out)) return false;
-    const double v = double(*out);
-    if ((strict ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-      std::string range = std::string(strict ? "> " : "≥ ") + Fmt(lo);
-      if (std::isfinite(hi)) range += " and ≤ " + Fmt(hi);
-      return Fail(path, "expected a number " + range + ", got " + Fmt(v));
-    }
-    return true;
-  }
-  bool Integer(const Json& j, const std::string& path, int64_t* out, int64_t lo, int64_t hi) {
-    if (!j.is_number_integer()) return Fail(path, "expected an integer");
-    if (j.is_number_unsigned() && j.get<uint64_t>() > uint64_t(INT64_MAX))
-      return Fail(path, "integer out of range");
-    *out = j.get<int64_t>();
-    if (*out < lo || *out > hi)
-      return Fail(path, "expected an integer in [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "], got " + std::to_string(*out));
-    return true;
-  }
-  bool Integer(const Json& j, const std::string& path, int* out, int64_t lo, int64_t hi) {
-    int64_t v;
-    if (!Integer(j, path, &v, lo, hi)) return false;
-    *out = int(v);
-    return true;
-  }
-  bool String(const Json& j, const std::string& path, std::string* out) {
-    if (!j.is_string()) return Fail(path, "expected a string");
-    *out = j.get<std::string>();
-    return true;
-  }
-  bool Bool(const Json& j, const std::string& path, bool* out) {
-    if (!j.is_boolean()) return Fail(path, "expected true or false");
-    *out = j.get<bool>();
-    return true;
-  }
-  bool Vec3(const Json& j, const std::string& path, glm::dvec3* out) {
-    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
-        !j[2].is_number())
-      return Fail(path, "expected an array of 3 numbers");
-    *out = glm::dvec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-    return true;
-  }
-  bool Vec3(const Json& j, const std::string& path, glm::vec3* out) {
-    glm::dvec3 d;
-    if (!Vec3(j, path, &d)) return false;
-    const glm::vec3 f(d);
-    if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
-      return Fail(path, "numbers out of range");
-    *out = f;
-    return true;
-  }
-  bool Colour(const Json& j, const std::string& path, glm::vec3* out) {
-    if (!Vec3(j, path, out)) return false;
-    if (out->r < 0.0f || out->g < 0.0f || out->b < 0.0f)
-      return Fail(path, "expected 3 numbers ≥ 0 (linear RGB)");
-    return true;
-  }
-  bool NonZero(const Json& j, const std::string& path, glm::dvec3* out) {
-    if (!Vec3(j, path, out)) return false;
-    if (IsZero(*out)) return Fail(path, "expected a non-zero vector");
-    return true;
-  }
+      : JsonReader(std::move(displayName)), baseDir_(std::move(baseDir)) {}
 
   bool ReadImage(const Json& j, SceneFile* s);
   bool ReadRender(const Json& j, SceneFile* s);
@@ -224,9 +92,7 @@ class Reader {
   bool ReadDocument(const Json& root, SceneFile* s);
 
  private:
-  std::string name_;
   std::string baseDir_;
-  std::string error_;
 };
 
 bool Reader::ReadImage(const Json& j, SceneFile* s) {
@@ -301,7 +167,8 @@ bool Reader::ReadRender(const Json& j, SceneFile* s) {
 }
 
 bool Reader::ReadCamera(const Json& j, SceneFile* s) {
-  if (!Keys(j, "/camera", {"eye", "target", "up", "fov", "projection", "ortho_height"}))
+  if (!Keys(j, "/camera",
+            {"eye", "target", "up", "fov", "projection", "ortho_height", "keys", "turntable"}))
     return false;
   CameraSettings& c = s->settings.camera;
   if (j.contains("eye") && !Vec3(j["eye"], "/camera/eye", &c.eye.emplace())) return false;
@@ -328,9 +195,11 @@ bool Reader::ReadCamera(const Json& j, SceneFile* s) {
     return false;
   // The look-at frame must exist: eye ≠ target, up not along the view direction. Only checked
   // when the file writes both eye and target: a target alone is laid over the framing, whose
-  // eye is not known yet.
+  // eye is not known yet. A keyed up is checked frame by frame (ResolveFrame).
+  if (!detail::ReadCameraPath(*this, j, c, &s->cameraPath)) return false;
+  const CameraKeys& keys = s->cameraPath.keys;
   const CameraDesc defaults;
-  if (c.eye && c.target) {
+  if (c.eye && c.target && keys.up.Empty()) {
     const glm::dvec3 view = *c.target - *c.eye;
     if (IsZero(view)) return Fail("/camera/target", "the camera's eye and target coincide");
     const glm::dvec3 up = c.up.value_or(defaults.up);
@@ -338,13 +207,14 @@ bool Reader::ReadCamera(const Json& j, SceneFile* s) {
     if (sine < 1e-9)  // |sin| below 1e-9: the frame's x axis would be pure rounding
       return Fail(c.up ? "/camera/up" : "/camera/target", "up is parallel to the view direction");
   }
-  // A camera with an eye is whole: what it leaves out is CameraDesc's, not the framing's.
-  if (c.eye) {
-    if (!c.target) c.target = defaults.target;
-    if (!c.up) c.up = defaults.up;
-    if (!c.fovDegrees) c.fovDegrees = defaults.fovDegrees;
+  // A camera with an eye, still or keyed, is whole: what it leaves out is CameraDesc's, not the
+  // framing's.
+  if (c.eye || !keys.eye.Empty()) {
+    if (!c.target && keys.target.Empty()) c.target = defaults.target;
+    if (!c.up && keys.up.Empty()) c.up = defaults.up;
+    if (!c.fovDegrees && keys.fovDegrees.Empty()) c.fovDegrees = defaults.fovDegrees;
     if (!c.projection) c.projection = defaults.projection;
-    if (!c.orthoHeight) c.orthoHeight = defaults.orthoHeight;
+    if (!c.orthoHeight && keys.orthoHeight.Empty()) c.orthoHeight = defaults.orthoHeight;
   }
   return true;
 }

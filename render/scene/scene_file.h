@@ -26,7 +26,14 @@
 //              an eye is whole: the parts it leaves out are CameraDesc{}'s, and the layer holds
 //              them. Without an eye, the layer holds only the parts given, and the rest are
 //              framed (Resolve). eye ≠ target and up not along the view are checked when the
-//              file writes both eye and target
+//              file writes both eye and target.
+//              Animation (render/scene/camera_path.h), either of:
+//              keys: [{frame (integer in [0, kMaxFrame], strictly increasing), and any of eye,
+//              target, up, fov, ortho_height}], each part keyed by the keys that give it and
+//              then not given outside them (a keyed eye makes the camera whole, like an eye);
+//              turntable: {frames (N in [1, kMaxFrame]: a full turn), start (degrees, default
+//              0), elevation (degrees in [-89, 89], default the camera's)}, about the target and
+//              up of the camera the other parts and the framing resolve to
 //   ambient:   [r,g,b] ≥ 0
 //   lights:    [{type: point|directional|spot, position, direction (non-zero), intensity
 //              ([r,g,b] ≥ 0), attenuation ([a,b,c], a + b·q + c·q² > 0 for all q ≥ 0),
@@ -43,6 +50,7 @@
 
 #include "render/image.h"
 #include "render/options.h"
+#include "render/scene/camera_path.h"
 #include "render/scene/render_settings.h"
 #include "render/scene/scene.h"
 #include "shading/phong.h"
@@ -68,6 +76,8 @@ struct SceneFile {
   std::vector<Material> materials{Material{}};
   /// Models are the caller's to load.
   std::vector<ObjectDesc> objects;
+  /// The camera's keys or turntable, if animated (ResolveFrame applies it).
+  CameraPath cameraPath;
 };
 
 /// Reads and parses the scene file at `path`; model paths resolve against its folder, and
