@@ -33,5 +33,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(object.worldFromObject[c][r])) std::abort();
   }
+  // Key tracks: one frame per value, frames strictly increasing within [0, kMaxFrame].
+  auto ordered = [](const auto& track) {
+    if (track.frames.size() != track.values.size()) return false;
+    for (size_t i = 0; i < track.frames.size(); ++i)
+      if (track.frames[i] < (i == 0 ? 0 : track.frames[i - 1] + 1) || track.frames[i] > kMaxFrame)
+        return false;
+    return true;
+  };
+  const CameraKeys& keys = scene->cameraPath.keys;
+  if (!ordered(keys.eye) || !ordered(keys.target) || !ordered(keys.up) ||
+      !ordered(keys.fovDegrees) || !ordered(keys.orthoHeight))
+    std::abort();
+  if (scene->cameraPath.turntable && !keys.Empty()) std::abort();
   return 0;
 }

@@ -20,11 +20,14 @@ target_sources(unit_tests PRIVATE
   phong_test.cpp
   scene_file_test.cpp
   render_settings_test.cpp
+  camera_path_test.cpp
 )
 # The command line's shorthands, compiled from samples/ (the program itself is not a library).
 target_sources(unit_tests PRIVATE
   cli_shorthands_test.cpp
   ${PROJECT_SOURCE_DIR}/samples/cli_shorthands.cpp
+  cli_frames_test.cpp
+  ${PROJECT_SOURCE_DIR}/samples/cli_frames.cpp
 )
 
 # Tessellation and rendering.
@@ -102,6 +105,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli_trim
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_trim_test.py
                    $<TARGET_FILE:patchlight>)
+  # render --frames: one by one, as a range and with --skip-existing, the same files.
+  add_test(NAME cli_frames
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_frames_test.py
+                   $<TARGET_FILE:patchlight>)
+  set_tests_properties(cli_frames PROPERTIES
+                       ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
 endif()
 # Reconstruction filters against OpenImageIO's Filter2D.
 target_sources(unit_tests PRIVATE
