@@ -330,7 +330,7 @@ int RunRender(const RenderArgs& args) {
   // 1. The settings: the scene file's layer (or none, for one model), the command line's over it.
   std::optional<RenderSettings> commandLine = CommandLineLayer(args, &error);
   if (!commandLine) return Fail(error);
-  std::vector<int> frames{0};  // without --frames, frame 0 to the output as named
+  std::vector<int> frames;  // --frames' list (without it: frame 0, step 3)
   if (!args.frames.empty() && (frames = ParseFrameRange(args.frames, &error)).empty())
     return Fail(error);
   std::optional<SceneFile> file = ReadInput(input, &error);
@@ -343,7 +343,9 @@ int RunRender(const RenderArgs& args) {
   std::vector<std::string> inputs{input};
   if (!LoadSurfaces(*file, args.model.scheme, &surfaces, &inputs, &error)) return Fail(error);
 
-  // 3. Each frame's output ('#' runs are the frame number only with --frames).
+  // 3. Each frame's output ('#' runs are the frame number only with --frames). A driver that
+  // shares the frames among processes splits `jobs`: each job is PrepareFrame'd and rendered
+  // on its own.
   const FrameInputs frameInputs{args, *file, *commandLine, surfaces, inputs};
   const std::string output = settings.output.value_or(DefaultOutput(input));
   std::vector<FrameJob> jobs{{0, output}};

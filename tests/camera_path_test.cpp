@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -19,12 +20,12 @@
 namespace patchlight {
 namespace {
 
-// Irregular key spacing, a local extremum (y at 7), a flat stretch (z from 10 on) and a -0.0,
-// which only a bit-exact key survives (−0 + 0 is +0).
+// Irregular key spacing, local extrema (x and y at 7), a flat stretch (z from 10 on) and an
+// interior -0.0, which only a bit-exact key survives (−0 + 0 is +0).
 KeyTrack<3> SampleTrack() {
   KeyTrack<3> t;
   t.frames = {0, 7, 10, 31, 40};
-  t.values = {glm::dvec3(-0.0, 1.0, 0.1), glm::dvec3(2.5, 9.75, 0.3),
+  t.values = {glm::dvec3(1.0, 1.0, 0.1), glm::dvec3(-0.0, 9.75, 0.3),
               glm::dvec3(3.0, -4.0, 1.0 / 3.0), glm::dvec3(11.0, -3.0, 1.0 / 3.0),
               glm::dvec3(4.0, 0.0, 1.0 / 3.0)};
   return t;
@@ -70,10 +71,17 @@ TEST(CameraPath, TracksAreSmoothAndStayBetweenKeys) {
     const glm::dvec3 a = EvaluateTrack(t, t0), b = EvaluateTrack(t, t0 + dt);
     for (int c = 0; c < 3; ++c) EXPECT_LE(std::abs(b[c] - a[c]) / dt, slopeBound) << t0;
     // Never beyond the keys of its segment (no overshoot), coordinate by coordinate.
+    // In exact arithmetic; here up to the rounding of one evaluation's few operations (4 ulp
+    // of the largest value, |y| ≤ 11).
+    const double rounding = 4.0 * 11.0 * std::numeric_limits<double>::epsilon();
     const size_t k = std::upper_bound(t.frames.begin(), t.frames.end(), t0) - t.frames.begin() - 1;
     for (int c = 0; c < 3; ++c) {
-      EXPECT_GE(a[c], std::min(t.values[k][c], t.values[k + 1][c])) << t0;
-      EXPECT_LE(a[c], std::max(t.values[k][c], t.values[k + 1][c])) << t0;
+      EXPECT_GE(a[c], std::min(t.values[k][c], t.values[k + 1][c]) - rounding) << t0;
+      EXPECT_LE(a[c], std::max(t.values[k][c], t.values[k + 1][c]) + rounding) << t0;
+    }
+    // A flat stretch (z from frame 10 on) is exactly flat.
+    if (t0 >= 10.0) {
+      EXPECT_EQ(a.z, 1.0 / 3.0) << t0;
     }
   }
   // C1 at the interior keys: one-sided differences over e differ from the derivative by at most
@@ -108,7 +116,7 @@ TEST(CameraPath, TurntableClosesAndKeepsItsDistance) {
   const double radius = glm::distance(base.eye, base.target);
   const double height = glm::dot(base.eye - base.target, up);
   for (int n : {1, 2, 7, 120}) {
-    const Turntable t{.frames = n};
+    const Turntable t{.frames = n, .startDegrees = 0.0, .elevationDegrees = std::nullopt};
     const CameraDesc first = TurntableCamera(base, t, 0);
     EXPECT_LE(glm::distance(first.eye, base.eye), 1e-12 * radius) << n;  // start 0: the base
     EXPECT_LE(glm::distance(TurntableCamera(base, t, n).eye, first.eye), 1e-12 * radius) << n;
@@ -148,7 +156,8 @@ TEST(CameraPath, TurntableStartAndElevation) {
   // Right-handed about up: a quarter turn takes the horizontal direction a to up × a.
   const glm::dvec3 d = base.eye - base.target;
   const glm::dvec3 a = glm::normalize(d - glm::dot(d, up) * up);
-  const CameraDesc quarter = TurntableCamera(base, Turntable{.frames = 4}, 1);
+  const CameraDesc quarter =
+      TurntableCamera(base, Turntable{.frames = 4, .startDegrees = 0.0, .elevationDegrees = {}}, 1);
   const glm::dvec3 q = quarter.eye - quarter.target;
   EXPECT_NEAR(glm::dot(glm::normalize(q - glm::dot(q, up) * up), glm::cross(up, a)), 1.0, 1e-12);
 }
@@ -289,7 +298,9 @@ TEST(CameraPath, ResolveFrameTurnsTheFramedCamera) {
     EXPECT_FALSE(r->scene.autoCamera);
     EXPECT_EQ(r->scene.camera.target, framed.target);
     EXPECT_NEAR(glm::distance(r->scene.camera.eye, framed.target), radius, 1e-12 * radius);
-    if (f % 12 == 0) EXPECT_LE(glm::distance(r->scene.camera.eye, framed.eye), 1e-12 * radius);
+    if (f % 12 == 0) {
+      EXPECT_LE(glm::distance(r->scene.camera.eye, framed.eye), 1e-12 * radius);
+    }
   }
   // The command line's eye is where the turn starts.
   RenderSettings over;

@@ -65,9 +65,9 @@ glm::vec<N, double> EvaluateTrack(const KeyTrack<N>& track, double t) {
   if (t == f[i]) return track.values[i];
   const double h = double(f[i + 1]) - double(f[i]);
   const double s = (t - double(f[i])) / h;
-  // Cubic Hermite basis (h00, h10, h01, h11) at s.
+  // Cubic Hermite basis (h10, h01, h11; h00 = 1 − h01) at s.
   const double s2 = s * s, s3 = s2 * s;
-  const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
+  const double h10 = s3 - 2.0 * s2 + s;
   const double h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
   // Every segment's width and, per coordinate, secant: a track has a handful of keys, and the
   // tangents at keys i and i+1 read the secants next to them.
@@ -79,8 +79,10 @@ glm::vec<N, double> EvaluateTrack(const KeyTrack<N>& track, double t) {
       slopes[k] = (track.values[k + 1][c] - track.values[k][c]) / widths[k];
     const double m0 = PchipTangent(widths.data(), slopes.data(), n - 1, i);
     const double m1 = PchipTangent(widths.data(), slopes.data(), n - 1, i + 1);
-    result[c] =
-        h00 * track.values[i][c] + h10 * h * m0 + h01 * track.values[i + 1][c] + h11 * h * m1;
+    // h00·y0 + h01·y1 written as y0 + h01·(y1 − y0) (h00 = 1 − h01): a flat segment stays
+    // exactly flat.
+    const double y0 = track.values[i][c], y1 = track.values[i + 1][c];
+    result[c] = y0 + h01 * (y1 - y0) + h * (h10 * m0 + h11 * m1);
   }
   return result;
 }
