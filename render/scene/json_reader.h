@@ -68,7 +68,7 @@ inline std::string OneLine(std::string s) {
   return s;
 }
 
-// Walks one parsed document; the first failure is kept, later calls return false at once.
+// Checks JSON values one at a time; the first failure is kept, later calls return false at once.
 class JsonReader {
  public:
   explicit JsonReader(std::string displayName) : name_(std::move(displayName)) {}

@@ -77,7 +77,7 @@ std::string LineColumn(std::string_view text, size_t pos) {
   return std::to_string(line) + ":" + std::to_string(column);
 }
 
-// Walks one parsed document; the first failure is kept, later calls return false at once.
+// The scene document, section by section, with JsonReader's checks.
 class Reader : public JsonReader {
  public:
   Reader(std::string displayName, std::string baseDir)
