@@ -94,8 +94,11 @@ target_link_libraries(surfaces PRIVATE ${CMAKE_DL_LIBS})
 # no patchlight archive (it hands back plain structs; the reader builds patches from them). In
 # the build tree it sits next to the patchlight program (PROJECT_BINARY_DIR).
 find_package(OCCT 7.6 REQUIRED COMPONENTS
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP TKIGES)
-add_library(patchlight_cad MODULE cad/cad_module_impl.cpp)
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP TKIGES
+  # XDE (surfaces/cad/cad_xde_impl.cpp): the XCAF document and its tools, and the STEP and IGES
+  # readers into it.
+  TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
+add_library(patchlight_cad MODULE cad/cad_module_impl.cpp cad/cad_xde_impl.cpp)
 target_link_libraries(patchlight_cad PRIVATE patchlight_root glm::glm patchlight_warnings OCCT::OCCT)
 set_target_properties(patchlight_cad PROPERTIES
   PREFIX ""

@@ -32,13 +32,16 @@
 #include "surfaces/trim_curve.h"
 #include "surfaces/trim_map.h"
 
+#include <glm/vec3.hpp>
+
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace patchlight {
 
 /// Bumped whenever CadModule or the types it passes change.
-inline constexpr int kCadModuleVersion = 1;
+inline constexpr int kCadModuleVersion = 2;
 /// The module's file name.
 inline constexpr const char* kCadModuleFile = "patchlight_cad.so";
 /// Its one exported symbol: extern "C" CadModule* patchlight_cad_module(int* version).
@@ -82,7 +85,11 @@ struct CadTrimLoop {
 
 /// One face, converted.
 struct CadFace {
-  int index = 0;            ///< in TopExp_Explorer order over the whole shape, from 0
+  int index = 0;  ///< in model order (CadModelData::parts, then TopExp_Explorer), from 0
+  int part = 0;   ///< its entry in CadModelData::parts
+  /// Linear RGB, by XDE's precedence (cad_xde.h): the face's own colour, else that of the
+  /// sub-shape (shell, solid) holding it, else its part occurrence's. Unset: no colour.
+  std::optional<glm::vec3> color;
   std::string surfaceType;  ///< "plane", "cylinder", "cone", "sphere", "torus", "bspline", ...
   bool reversed = false;    ///< REVERSED face: its normal is −(dP/du × dP/dv)
   bool approximated = false;
@@ -99,12 +106,30 @@ struct CadFailure {
   std::string reason;
 };
 
+/// One occurrence of a part: a leaf of the file's assembly tree, placed by the locations of
+/// every assembly above it (already applied to its faces).
+struct CadPart {
+  std::string name;  ///< the part's own name (its prototype's), "" if the file gives none
+  /// The names of the instances from the root down to this one, joined by '/' (the instance's
+  /// name, else the name of what it refers to, else "#k" for its position among its siblings).
+  std::string path;
+  int prototype = 0;  ///< occurrences of the same part share this number (from 0)
+  /// Linear RGB of the occurrence: its instance's colour, else its part's, else that of the
+  /// nearest coloured assembly above it (surface colour before generic colour at each level).
+  std::optional<glm::vec3> color;
+  int numFaces = 0;  ///< faces of the part, converted or not
+};
+
 /// What the module read from one file.
 struct CadModelData {
   std::string format;     ///< "STEP", "IGES" or "BREP"
   std::string units;      ///< the length unit the geometry is in ("mm": OpenCASCADE converts)
   std::string fileUnits;  ///< the unit the file declared, where the format says ("" if none)
-  int numFaces = 0;       ///< faces in the shape, converted or not
+  /// Model units per file unit, the scale OpenCASCADE applied on reading (1 for mm files and
+  /// for BREP, which has no unit); 0 where the file's unit is not known.
+  double unitScale = 1.0;
+  std::vector<CadPart> parts;  ///< at least one; BREP files hold one unnamed part
+  int numFaces = 0;            ///< faces in the shape, converted or not
   std::vector<CadFace> faces;
   std::vector<CadFailure> failures;
   Bounds3 bounds;  ///< of the shape, from OpenCASCADE (model units)

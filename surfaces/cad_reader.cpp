@@ -91,6 +91,7 @@ std::shared_ptr<const TrimDomain> BuildDomain(const CadFace& face, CadFaceSummar
     std::vector<TrimCurve> curves;
     if (!LoopCurves(loop, scale, curves, maxGap, why)) return nullptr;
     for (const CadTrimEdge& e : loop.edges) {
+      summary.numEdges += 1;
       summary.numSeamEdges += e.seam;
       summary.numDegeneratedEdges += e.degenerated;
     }
@@ -154,6 +155,38 @@ bool AddFace(const CadFace& face, const std::shared_ptr<const TrimDomain>& domai
   return true;
 }
 
+// One patch set per distinct face colour, patches in model order within each (exact colour
+// equality: a file's colour is one value, repeated).
+std::vector<CadColorGroup> GroupByColor(const CadModel& model, const BezierPatchSet& patches,
+                                        const std::vector<PatchTrim>& trims) {
+  std::vector<CadColorGroup> groups;
+  std::vector<std::vector<BezierPatch>> groupPatches;
+  std::vector<std::vector<PatchTrim>> groupTrims;
+  std::vector<int> faceGroup(model.faces.size(), -1);
+  for (size_t f = 0; f < model.faces.size(); ++f) {
+    const std::optional<glm::vec3>& c = model.faces[f].color;
+    size_t g = 0;
+    while (g < groups.size() && groups[g].color != c) ++g;
+    if (g == groups.size()) {
+      groups.push_back({.color = c, .surface = nullptr, .numFaces = 0});
+      groupPatches.emplace_back();
+      groupTrims.emplace_back();
+    }
+    faceGroup[f] = static_cast<int>(g);
+    groups[g].numFaces += 1;
+  }
+  for (size_t p = 0; p < model.patchFace.size(); ++p) {
+    const int g = faceGroup[model.patchFace[p]];
+    groupPatches[g].push_back(patches.Patch(static_cast<int>(p)));
+    groupTrims[g].push_back(trims[p]);
+  }
+  for (size_t g = 0; g < groups.size(); ++g)
+    groups[g].surface = std::make_shared<const TrimmedPatchSet>(
+        std::make_shared<const BezierPatchSet>(std::move(groupPatches[g])),
+        std::move(groupTrims[g]));
+  return groups;
+}
+
 }  // namespace
 
 int CadModel::NumApproximated() const {
@@ -187,6 +220,8 @@ std::optional<CadModel> ReadCadFile(const std::string& path, const CadReadOption
   model.format = data.format;
   model.units = data.units;
   model.fileUnits = data.fileUnits;
+  model.unitScale = data.unitScale;
+  model.parts = data.parts;
   model.numFaces = data.numFaces;
   model.bounds = data.bounds;
   model.failures = data.failures;
@@ -196,6 +231,8 @@ std::optional<CadModel> ReadCadFile(const std::string& path, const CadReadOption
   std::vector<PatchTrim> trims;
   for (const CadFace& face : data.faces) {
     CadFaceSummary summary{.index = face.index,
+                           .part = face.part,
+                           .color = face.color,
                            .surfaceType = face.surfaceType,
                            .reversed = face.reversed,
                            .approximated = face.approximated,
@@ -228,8 +265,11 @@ std::optional<CadModel> ReadCadFile(const std::string& path, const CadReadOption
     }
     return std::nullopt;
   }
-  model.surface = std::make_shared<const TrimmedPatchSet>(
-      std::make_shared<const BezierPatchSet>(std::move(patches)), std::move(trims));
+  const auto all = std::make_shared<const BezierPatchSet>(std::move(patches));
+  const bool anyColor = std::any_of(model.faces.begin(), model.faces.end(),
+                                    [](const CadFaceSummary& f) { return f.color.has_value(); });
+  if (anyColor) model.colorGroups = GroupByColor(model, *all, trims);
+  model.surface = std::make_shared<const TrimmedPatchSet>(all, std::move(trims));
   return model;
 }
 

@@ -10,11 +10,17 @@
 //    size and counted; faces that cannot be converted at all are listed with their reason.
 //  - A REVERSED face is mirrored in s (patch and map together), so N = dPdu × dPdv points the
 //    way the face's orientation says.
+//  - Parts, names and colours come from OpenCASCADE's XDE (STEP, IGES; surfaces/cad/cad_xde.h):
+//    every face knows its part occurrence and its colour. A model with coloured faces is also
+//    split into one patch set per colour (CadModel::colorGroups), so a renderer can give each
+//    its material; faces without a colour form a group of their own.
 //  - Errors follow the readers' contract: null / nullopt and one line naming the file.
 #pragma once
 
 #include "surfaces/cad_module.h"
 #include "surfaces/trim_patch_set.h"
+
+#include <glm/vec3.hpp>
 
 #include <map>
 #include <memory>
@@ -31,14 +37,24 @@ inline constexpr double kCadJointTolerance = 1e-6;
 
 /// What one converted face became.
 struct CadFaceSummary {
-  int index = 0;  ///< the face's position in OpenCASCADE's face order
+  int index = 0;                   ///< the face's position in OpenCASCADE's face order
+  int part = 0;                    ///< its entry in CadModel::parts
+  std::optional<glm::vec3> color;  ///< linear RGB, unset if the file gives the face none
   std::string surfaceType;
   bool reversed = false;
   bool approximated = false;
   int firstPatch = 0, numPatches = 0;
   int numLoops = 0, numHoles = 0;
-  int numSeamEdges = 0, numDegeneratedEdges = 0;
-  ParamBox domain;  ///< native (U,V) bounds
+  int numEdges = 0;  ///< edge uses in its loops: a seam, walked twice, counts twice
+  int numSeamEdges = 0, numDegeneratedEdges = 0;  ///< edge uses, as numEdges
+  ParamBox domain;                                ///< native (U,V) bounds
+};
+
+/// The patches of one colour.
+struct CadColorGroup {
+  std::optional<glm::vec3> color;  ///< linear RGB; unset for the faces without a colour
+  std::shared_ptr<const TrimmedPatchSet> surface;
+  int numFaces = 0;
 };
 
 /// A CAD file read into patches and trims.
@@ -47,8 +63,13 @@ struct CadModel {
   std::vector<int> patchFace;  ///< per patch, its entry in faces
   std::vector<CadFaceSummary> faces;
   std::vector<CadFailure> failures;  ///< faces not in `surface`, with the reason
+  std::vector<CadPart> parts;        ///< part occurrences (one unnamed part for BREP)
+  /// Empty when no face has a colour; else one group per distinct colour, in order of first
+  /// appearance, together holding every patch of `surface` once.
+  std::vector<CadColorGroup> colorGroups;
   std::string format, units, fileUnits;
-  int numFaces = 0;  ///< in the file, converted or not
+  double unitScale = 1.0;  ///< model units per file unit (0: the file's unit is not known)
+  int numFaces = 0;        ///< in the file, converted or not
   Bounds3 bounds;
   double approximationTolerance = 0.0;  ///< absolute, model units
   double maxApproximationError = 0.0;   ///< over the approximated faces

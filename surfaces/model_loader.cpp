@@ -163,6 +163,7 @@ LoadedModel LoadModel(const std::string& spec, const ModelLoadOptions& options,
     }
     model.surface = cad->surface;
     model.kind = "trimmed bezier (" + DescribeCadModel(*cad) + ")";
+    model.cad = std::make_shared<const CadModel>(std::move(*cad));
     return model;
   }
   *error = spec + ": unknown model format '" + ext +

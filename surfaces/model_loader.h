@@ -9,6 +9,8 @@
 
 namespace patchlight {
 
+struct CadModel;  // surfaces/cad_reader.h
+
 /// How to turn a file into a PatchSet.
 struct ModelLoadOptions {
   /// Subdivision scheme for OBJ cages: "catmark", "loop" or "bilinear". Empty: from the file
@@ -21,6 +23,9 @@ struct LoadedModel {
   std::shared_ptr<const PatchSet> surface;
   std::string kind;    ///< "bezier", "subdivision (catmark)", ...
   std::string source;  ///< the file path or "builtin:NAME"
+  /// CAD files only: what the CAD reader read (parts, colours, faces, loops, units), whose
+  /// `surface` is this model's.
+  std::shared_ptr<const CadModel> cad;
 };
 
 /// Loads `spec`: "builtin:NAME", or a path whose extension picks the reader (.bpt, .obj;

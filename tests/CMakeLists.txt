@@ -148,9 +148,11 @@ target_compile_definitions(unit_tests PRIVATE
 add_dependencies(unit_tests patchlight patchlight_oiio)
 # CAD files through the OpenCASCADE module, held against OpenCASCADE itself: the test
 # links the toolkits directly for its oracle (evaluation and BRepClass_FaceClassifier); the
-# program never does. The half-angle axis map of converted circular axes.
+# program never does. The half-angle axis map of converted circular axes. XDE (names, colours,
+# assemblies) read directly for cad_xde_test, and primitives for the assembly writer below.
 find_package(OCCT 7.6 REQUIRED COMPONENTS
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP)
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP
+  TKPrim TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
   trim_map_test.cpp
@@ -159,3 +161,7 @@ target_link_libraries(unit_tests PRIVATE OCCT::OCCT)
 target_compile_definitions(unit_tests PRIVATE
   PATCHLIGHT_TEST_CAD_MODULE="$<TARGET_FILE:patchlight_cad>")
 add_dependencies(unit_tests patchlight_cad)
+# The assembly test files (tests/data/cad/linkage.step, .igs), written by OpenCASCADE's XDE
+# writers; built on request only: `cmake --build build --target make_cad_assembly`.
+add_executable(make_cad_assembly EXCLUDE_FROM_ALL tools/make_cad_assembly.cpp)
+target_link_libraries(make_cad_assembly PRIVATE OCCT::OCCT)

@@ -1,11 +1,13 @@
 // patchlight_cad.so: reading STEP, IGES and BREP files through OpenCASCADE into patchlight's
-// plain types (surfaces/cad_module.h). This is the only file that includes OpenCASCADE; it links
-// no patchlight archive and exports one symbol, patchlight_cad_module.
+// plain types (surfaces/cad_module.h). With surfaces/cad/cad_xde_impl.cpp (STEP and IGES through
+// XDE: parts, names, colours, placements) it is the only code that includes OpenCASCADE; it
+// links no patchlight archive and exports one symbol, patchlight_cad_module.
 //
 // Per face (CAD_NOTES §2): the FORWARD copy of the face gives the domain and the wires; the
 // face's own orientation only flips the normal. The surface is converted without its location
 // (the pcurves live in the untransformed surface's parameters), checked against OpenCASCADE's
 // evaluation of the original, and only then moved by the location.
+#include "surfaces/cad/cad_xde.h"
 #include "surfaces/cad_module.h"
 
 #include <BRepBndLib.hxx>
@@ -29,15 +31,10 @@
 #include <Geom_SurfaceOfLinearExtrusion.hxx>
 #include <Geom_SurfaceOfRevolution.hxx>
 #include <Geom_TrimmedCurve.hxx>
-#include <IFSelect_ReturnStatus.hxx>
-#include <IGESControl_Reader.hxx>
-#include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
-#include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
-#include <TColStd_SequenceOfAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopLoc_Location.hxx>
 #include <TopoDS.hxx>
@@ -480,75 +477,46 @@ void SilenceMessenger() {
   });
 }
 
-std::string JoinUnits(const TColStd_SequenceOfAsciiString& names) {
-  std::string s;
-  for (int i = 1; i <= names.Length(); ++i) {
-    const std::string n = Lowercase(names(i).ToCString());
-    if (s.find(n) == std::string::npos) s += (s.empty() ? "" : ", ") + n;
+// A BREP file: one shape, no names, colours or units (one unnamed part).
+bool ReadBrep(const std::string& path, TopoDS_Shape& shape, std::string& error) {
+  BRep_Builder builder;
+  // BRepTools::Read reports on std::cout, which is patchlight's output: the report is
+  // captured (the read runs under the module's lock, before any rendering thread) and its
+  // first line names what went wrong.
+  std::ostringstream report;
+  std::streambuf* saved = std::cout.rdbuf(report.rdbuf());
+  bool ok = false;
+  try {
+    ok = BRepTools::Read(shape, path.c_str(), builder);
+  } catch (...) {
+    std::cout.rdbuf(saved);
+    throw;
   }
-  return s;
+  std::cout.rdbuf(saved);
+  if (!ok || shape.IsNull()) {
+    std::string first = report.str().substr(0, report.str().find('\n'));
+    error = "not a readable BREP file" + (first.empty() ? "" : " (" + first + ")");
+    return false;
+  }
+  return true;
 }
 
-bool ReadShape(const std::string& path, const std::string& ext, TopoDS_Shape& shape,
-               CadModelData& out, std::string& error) {
-  if (ext == ".brep") {
-    out.format = "BREP";
-    BRep_Builder builder;
-    // BRepTools::Read reports on std::cout, which is patchlight's output: the report is
-    // captured (the read runs under the module's lock, before any rendering thread) and its
-    // first line names what went wrong.
-    std::ostringstream report;
-    std::streambuf* saved = std::cout.rdbuf(report.rdbuf());
-    bool ok = false;
-    try {
-      ok = BRepTools::Read(shape, path.c_str(), builder);
-    } catch (...) {
-      std::cout.rdbuf(saved);
-      throw;
-    }
-    std::cout.rdbuf(saved);
-    if (!ok || shape.IsNull()) {
-      std::string first = report.str().substr(0, report.str().find('\n'));
-      error = "not a readable BREP file" + (first.empty() ? "" : " (" + first + ")");
-      return false;
-    }
-    return true;
+// The file's faces in model order, each with its part; STEP and IGES through XDE.
+bool ReadModel(const std::string& path, const std::string& ext, std::vector<cad::ModelFace>& faces,
+               TopoDS_Shape& shape, CadModelData& out, std::string& error) {
+  if (ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs")
+    return cad::ReadXdeFile(path, ext == ".step" || ext == ".stp", out, faces, shape, error);
+  if (ext != ".brep") {
+    error = "unknown CAD format '" + ext + "'";
+    return false;
   }
-  auto transfer = [&](XSControl_Reader& reader) {
-    const IFSelect_ReturnStatus status = reader.ReadFile(path.c_str());
-    if (status != IFSelect_RetDone) {
-      error = std::string("not a readable ") + out.format + " file (" +
-              (status == IFSelect_RetVoid ? "no data" : "syntax or structure errors") + ")";
-      return false;
-    }
-    if (reader.NbRootsForTransfer() == 0) {
-      error = std::string("the ") + out.format + " file holds no shapes to transfer";
-      return false;
-    }
-    reader.TransferRoots();
-    if (reader.NbShapes() == 0) {
-      error = std::string("the ") + out.format + " transfer produced no shape";
-      return false;
-    }
-    shape = reader.OneShape();
-    return !shape.IsNull();
-  };
-  if (ext == ".step" || ext == ".stp") {
-    out.format = "STEP";
-    STEPControl_Reader reader;
-    if (!transfer(reader)) return false;
-    TColStd_SequenceOfAsciiString lengths, angles, solid;
-    reader.FileUnits(lengths, angles, solid);
-    out.fileUnits = JoinUnits(lengths);
-    return true;
-  }
-  if (ext == ".iges" || ext == ".igs") {
-    out.format = "IGES";
-    IGESControl_Reader reader;
-    return transfer(reader);
-  }
-  error = "unknown CAD format '" + ext + "'";
-  return false;
+  out.format = "BREP";
+  if (!ReadBrep(path, shape, error)) return false;
+  CadPart part;
+  for (TopExp_Explorer x(shape, TopAbs_FACE); x.More(); x.Next(), ++part.numFaces)
+    faces.push_back({.face = TopoDS::Face(x.Current()), .part = 0, .color = std::nullopt});
+  out.parts.push_back(std::move(part));
+  return true;
 }
 
 class CadModuleImpl final : public CadModule {
@@ -564,7 +532,8 @@ class CadModuleImpl final : public CadModule {
     try {
       const std::string ext = Lowercase(std::filesystem::path(path).extension().string());
       TopoDS_Shape shape;
-      if (!ReadShape(path, ext, shape, *out, why)) {
+      std::vector<cad::ModelFace> faces;
+      if (!ReadModel(path, ext, faces, shape, *out, why)) {
         if (error) *error = path + ": " + why;
         return false;
       }
@@ -579,12 +548,18 @@ class CadModuleImpl final : public CadModule {
       const glm::dvec3 d = out->bounds.Diagonal();
       const double size = std::max(std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z), 1e-300);
       int index = 0;
-      for (TopExp_Explorer x(shape, TopAbs_FACE); x.More(); x.Next(), ++index) {
+      for (const cad::ModelFace& f : faces) {
+        const size_t before = out->faces.size();
         try {
-          ConvertFace(TopoDS::Face(x.Current()), index, size, options, *out);
+          ConvertFace(f.face, index, size, options, *out);
         } catch (const Standard_Failure& e) {
           out->failures.push_back({index, "", FailureText(e)});
         }
+        if (out->faces.size() > before) {
+          out->faces.back().part = f.part;
+          out->faces.back().color = f.color;
+        }
+        ++index;
       }
       out->numFaces = index;
       if (index == 0) {
