@@ -4,6 +4,7 @@ target_sources(patchlight PRIVATE
   patchlight_main.cpp
   cli_render.cpp
   cli_frames.cpp
+  cli_cad_colors.cpp
   cli_shorthands.cpp
   cli_eval.cpp
   cli_info.cpp

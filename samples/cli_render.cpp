@@ -6,6 +6,7 @@
 // are framed from a three-quarter view above; without lights a key and a fill light are placed
 // relative to that camera.
 #include "samples/cli.h"
+#include "samples/cli_cad_colors.h"
 #include "samples/cli_frames.h"
 #include "samples/cli_model.h"
 #include "samples/cli_shorthands.h"
@@ -157,14 +158,14 @@ std::optional<SceneFile> ReadInput(const std::string& input, std::string* error)
 // Loads every object's model (--scheme, if given, over each object's own); `inputs` gains the
 // files read, which the image must not overwrite.
 bool LoadSurfaces(const SceneFile& file, const std::string& scheme,
-                  std::vector<std::shared_ptr<const PatchSet>>* surfaces,
-                  std::vector<std::string>* inputs, std::string* error) {
+                  std::vector<LoadedModel>* models, std::vector<std::string>* inputs,
+                  std::string* error) {
   for (const ObjectDesc& desc : file.objects) {
     const ModelArgs modelArgs{.model = desc.model, .scheme = scheme.empty() ? desc.scheme : scheme};
     LoadedModel model = LoadModelFromArgs(modelArgs, error);
     if (!model.surface) return false;
     if (!IsBuiltinName(desc.model)) inputs->push_back(desc.model);
-    surfaces->push_back(model.surface);
+    models->push_back(std::move(model));
   }
   return true;
 }
@@ -274,6 +275,7 @@ struct FrameInputs {
   const RenderSettings& commandLine;
   std::span<const std::shared_ptr<const PatchSet>> surfaces;
   const std::vector<std::string>& inputs;  // files the image must not overwrite
+  const SceneFile& scene;  // `file` split by CAD colour, one object per surface: what is resolved
 };
 
 // One frame, resolved and checked: what it renders and how it is written.
@@ -289,7 +291,7 @@ bool PrepareFrame(const FrameInputs& in, const FrameJob& job, PreparedFrame* fra
                   std::string* error) {
   frame->job = job;
   frame->render =
-      ResolveFrame(in.file, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
+      ResolveFrame(in.scene, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
   if (!frame->render || !CheckLookAt(frame->render->scene.camera, in.args.up, error)) return false;
   for (const std::string& input : in.inputs)
     if (SamePath(job.output, input)) {
@@ -338,15 +340,17 @@ int RunRender(const RenderArgs& args) {
   RenderSettings settings = file->settings;
   settings.Overlay(*commandLine);
 
-  // 2. The models, once for every frame.
-  std::vector<std::shared_ptr<const PatchSet>> surfaces;
+  // 2. The models, once for every frame; CAD files with coloured faces become one object per
+  // colour (samples/cli_cad_colors.h).
+  std::vector<LoadedModel> models;
   std::vector<std::string> inputs{input};
-  if (!LoadSurfaces(*file, args.model.scheme, &surfaces, &inputs, &error)) return Fail(error);
+  if (!LoadSurfaces(*file, args.model.scheme, &models, &inputs, &error)) return Fail(error);
+  const CadColoredScene colored = ApplyCadColors(settings, *file, models);
 
   // 3. Each frame's output ('#' runs are the frame number only with --frames). A driver that
   // shares the frames among processes splits `jobs`: each job is PrepareFrame'd and rendered
   // on its own.
-  const FrameInputs frameInputs{args, *file, *commandLine, surfaces, inputs};
+  const FrameInputs frameInputs{args, *file, *commandLine, colored.surfaces, inputs, colored.file};
   const std::string output = settings.output.value_or(DefaultOutput(input));
   std::vector<FrameJob> jobs{{0, output}};
   if (!args.frames.empty() && !FrameJobs(frames, output, &jobs, &error)) return Fail(error);
@@ -408,7 +412,8 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--ambient", args->ambient, "Ambient light R,G,B (default 1,1,1)");
   cmd->add_option("--material", args->material,
                   "Material: a preset (" + JoinNames(MaterialPresetNames()) +
-                      ") or ka,kd,ks,n (default plastic)");
+                      ") or ka,kd,ks,n (default plastic; a CAD file's own colours colour it "
+                      "only when no material is given)");
   cmd->add_flag("--flip-normals", args->flipNormals,
                 "Reverse the model's orientation (N -> -N), e.g. for Newell's teacup");
   cmd->add_option(
