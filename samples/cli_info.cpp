@@ -3,6 +3,7 @@
 #include "samples/cli_model.h"
 
 #include "surfaces/bezier_patch.h"
+#include "surfaces/cad_info.h"
 #include "surfaces/model_info.h"
 #include "surfaces/subdivision_surface.h"
 
@@ -29,6 +30,7 @@ int RunInfo(const ModelArgs& args) {
   if (!model.surface) return Fail(error);
 
   std::cout << model.source << ": " << model.kind << "\n";
+  if (model.cad) std::cout << FormatCadInfo(*model.cad);
   if (auto bezier = std::dynamic_pointer_cast<const BezierPatchSet>(model.surface))
     std::cout << bezier->DegreeSummary() << ", "
               << (bezier->AnyRational() ? "rational" : "polynomial") << "\n";
@@ -47,7 +49,10 @@ CommandRunner AddInfoCommand(CLI::App& app) {
       "Describe a model: patches and degrees (or faces, creases and extraordinary vertices of a "
       "cage), bounds, degenerate edges and corners with their normals, whether the model "
       "looks outward- or inward-oriented, and for trimmed surfaces their faces, loops, curves "
-      "and the fraction of each face's domain the trims keep.");
+      "and the fraction of each face's domain the trims keep; for CAD files also their parts "
+      "(names, "
+      "faces, colours, instances), faces by surface type, loops, approximated faces, units and "
+      "bounds.");
   AddModelOptions(cmd, args.get(), /*modelRequired=*/true);
   return [args] { return RunInfo(*args); };
 }

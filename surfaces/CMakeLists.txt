@@ -60,6 +60,7 @@ target_sources(surfaces PRIVATE
   cad_module.cpp
   dynamic_module.cpp
   cad_reader.cpp
+  cad_info.cpp
 )
 set_source_files_properties(dynamic_module.cpp PROPERTIES COMPILE_DEFINITIONS
   "PATCHLIGHT_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";PATCHLIGHT_INSTALL_FULL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
