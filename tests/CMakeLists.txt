@@ -155,6 +155,7 @@ find_package(OCCT 7.6 REQUIRED COMPONENTS
   TKPrim TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
+  cad_xde_test.cpp
   trim_map_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE OCCT::OCCT)
