@@ -152,7 +152,7 @@ add_dependencies(unit_tests patchlight patchlight_oiio)
 # assemblies) read directly for cad_xde_test, and primitives for the assembly writer below.
 find_package(OCCT 7.6 REQUIRED COMPONENTS
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP
-  TKPrim TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
+  TKIGES TKPrim TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
   cad_xde_test.cpp

@@ -20,6 +20,7 @@
 #include <GeomAdaptor_Surface.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Geom_Surface.hxx>
+#include <IGESCAFControl_Reader.hxx>
 #include <Quantity_Color.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <TDF_LabelSequence.hxx>
@@ -104,11 +105,13 @@ struct Oracle {
 
   explicit Oracle(const std::string& path) {
     XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
-    STEPCAFControl_Reader r;
-    r.SetColorMode(true);
-    r.SetNameMode(true);
-    EXPECT_EQ(r.ReadFile(path.c_str()), IFSelect_RetDone);
-    EXPECT_TRUE(r.Transfer(doc));
+    if (path.ends_with(".igs")) {
+      IGESCAFControl_Reader r;
+      Load(r, path);
+    } else {
+      STEPCAFControl_Reader r;
+      Load(r, path);
+    }
     shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
     colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
     TDF_LabelSequence roots;
@@ -116,6 +119,14 @@ struct Oracle {
     for (int i = 1; i <= roots.Length(); ++i) Walk(roots(i), "", std::nullopt, gp_Trsf());
   }
   ~Oracle() { XCAFApp_Application::GetApplication()->Close(doc); }
+
+  template <typename Reader>
+  void Load(Reader& r, const std::string& path) {
+    r.SetColorMode(true);
+    r.SetNameMode(true);
+    EXPECT_EQ(r.ReadFile(path.c_str()), IFSelect_RetDone);
+    EXPECT_TRUE(r.Transfer(doc));
+  }
 
   // Deeper levels win; an instance's colour over what it refers to.
   void Walk(const TDF_Label& label, const std::string& parent, std::optional<glm::vec3> color,
@@ -160,12 +171,11 @@ void ExpectColor(const std::optional<glm::vec3>& got, const std::optional<glm::v
   }
 }
 
-TEST(CadXde, LinkagePartsNamesColoursAndPlacementsMatchXde) {
-  const CadModel m = Read("linkage.step");
-  ASSERT_TRUE(m.surface);
-  Oracle xde(Part("linkage.step"));
+// Every part occurrence and face of `name` against the oracle: names, paths, colours, and the
+// placement at the centre of every patch.
+void CheckAgainstXde(const CadModel& m, const char* name) {
+  Oracle xde(Part(name));
   ASSERT_EQ(m.parts.size(), xde.leaves.size());
-  ASSERT_EQ(m.parts.size(), 8u);  // 2 links x (pin, 2 nuts, washer)
   const double diag = glm::length(m.bounds.Diagonal());
   int face = 0;
   for (size_t k = 0; k < m.parts.size(); ++k) {
@@ -181,7 +191,6 @@ TEST(CadXde, LinkagePartsNamesColoursAndPlacementsMatchXde) {
       EXPECT_EQ(m.faces[face].part, int(k));
       ExpectColor(m.faces[face].color, xde.FaceColor(o, f),
                   p.path + " face " + std::to_string(faces));
-      // Every patch of the face at its centre against the stored surface, placed here.
       TopLoc_Location loc;
       const Handle(Geom_Surface) s = BRep_Tool::Surface(f, loc);
       const gp_Trsf t = o.placement * loc.Transformation();
@@ -197,6 +206,13 @@ TEST(CadXde, LinkagePartsNamesColoursAndPlacementsMatchXde) {
     EXPECT_EQ(p.numFaces, faces);
   }
   EXPECT_EQ(face, m.numFaces);
+}
+
+TEST(CadXde, LinkagePartsNamesColoursAndPlacementsMatchXde) {
+  const CadModel m = Read("linkage.step");
+  ASSERT_TRUE(m.surface);
+  ASSERT_EQ(m.parts.size(), 8u);  // 2 links x (pin, 2 nuts, washer)
+  CheckAgainstXde(m, "linkage.step");
 
   // What the generator wrote (tests/tools/make_cad_assembly.cpp), as XDE reads it back.
   const glm::vec3 white(1.0f), red(1, 0, 0), green(0, 1, 0), yellow(1, 1, 0), blue(0, 0, 1);
@@ -214,6 +230,17 @@ TEST(CadXde, LinkagePartsNamesColoursAndPlacementsMatchXde) {
   for (const CadColorGroup& g : m.colorGroups) patches += g.surface->NumPatches();
   EXPECT_EQ(patches, m.surface->NumPatches());
   EXPECT_EQ(m.colorGroups.size(), 6u);  // white, blue, red, green, none, yellow
+}
+
+// IGES has no assemblies: XDE gives one part, with the colours the writer put on its faces.
+TEST(CadXde, LinkageIgesColoursMatchXde) {
+  const CadModel m = Read("linkage.igs");
+  ASSERT_TRUE(m.surface);
+  CheckAgainstXde(m, "linkage.igs");
+  int red = 0;
+  for (const CadFaceSummary& f : m.faces) red += f.color && *f.color == glm::vec3(1, 0, 0);
+  EXPECT_GT(red, 0);
+  EXPECT_EQ(m.unitScale, 1.0);  // the global section's unit flag 2: millimetres
 }
 
 TEST(CadXde, FilesWithoutColoursHaveOnePartAndNoColourGroups) {

@@ -178,7 +178,13 @@ bool ReadXdeFile(const std::string& path, bool step, CadModelData& out,
     if (!Transfer(reader, path, "IGES", d.doc, error)) return false;
     const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
     if (!global.UnitName().IsNull()) out.fileUnits = Lowercase(global.UnitName()->ToCString());
-    out.unitScale = global.UnitValue() * 1000.0;  // UnitValue is in metres
+    // The global section's unit flag (IGES 5.3, §2.2.4.3 field 14); 3 names the unit instead.
+    static const double kMillimetresPerFlag[] = {0.0, 25.4, 1.0,    0.0,  304.8, 1609344.0,
+                                                 1e3, 1e6,  0.0254, 1e-3, 10.0,  2.54e-5};
+    const int flag = global.UnitFlag();
+    out.unitScale = flag == 3               ? MillimetresPer(out.fileUnits)
+                    : flag > 0 && flag < 12 ? kMillimetresPerFlag[flag]
+                                            : 0.0;
   }
 
   const Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(d.doc->Main());
