@@ -7,6 +7,8 @@
 #include "samples/cli.h"
 #include "samples/cli_model.h"
 
+#include "surfaces/cad_mesh_study.h"
+#include "surfaces/cad_reader.h"
 #include "surfaces/normal_study.h"
 #include "surfaces/subdivision_surface.h"
 
@@ -28,6 +30,8 @@ struct StudyArgs {
   bool levelsGiven = false;  // --levels on the command line (with --refine: run both studies)
   std::vector<int> refine;   // refinement levels k of the refined-cage study; empty: none
   std::vector<std::string> methods;
+  std::vector<double> deflections = kDefaultCadStudyDeflections;  // CAD files: OpenCASCADE's mesh
+  bool deflectionsGiven = false;
   double jitter = 0.0;
   std::uint64_t seed = 1;
   int samplesPerTriangle = 4;
@@ -100,7 +104,77 @@ void PrintTable(const StudyResult& result, const std::string& model, const Study
   }
 }
 
+void PrintCadTable(const CadStudyResult& result, const std::string& model,
+                   const CadStudyOptions& options) {
+  std::printf(
+      "study of %s: OpenCASCADE's mesh (BRepMesh_IncrementalMesh, angular deflection %.3g rad) "
+      "against the exact normals, seed %llu, %d interior samples per triangle\n",
+      model.c_str(), options.mesh.angularDeflection, static_cast<unsigned long long>(options.seed),
+      options.samplesPerTriangle);
+  if (result.facesWithoutMesh + result.facesNotConverted > 0)
+    std::printf("skipped: %d faces without a mesh, %d meshed faces not converted\n",
+                result.facesWithoutMesh, result.facesNotConverted);
+  std::printf("%10s  %-10s %-16s %9s %12s %12s %12s %12s %9s %12s\n", "deflection", "face_type",
+              "site", "count", "max_deg", "rms_deg", "mean_deg", "p99_deg", "triangles",
+              "max_dist_rel");
+  for (const CadStudyRow& r : result.rows)
+    std::printf("%10.3g  %-10s %-16s %9lld %12.4e %12.4e %12.4e %12.4e %9lld %12.4e\n",
+                r.deflection, r.faceType.c_str(), r.site.c_str(),
+                static_cast<long long>(r.stats.count), r.stats.maxDeg, r.stats.rmsDeg,
+                r.stats.meanDeg, r.stats.p99Deg, static_cast<long long>(r.triangles),
+                r.maxDistance);
+  std::printf(
+      "\norder p (error ~ deflection^p; least-squares slope of log(error) vs log(deflection))\n");
+  std::printf("%-10s %-16s %11s %10s %10s\n", "face_type", "site", "deflections", "rms_order",
+              "max_order");
+  auto format = [](const std::optional<double>& p) {
+    char buffer[32];
+    if (!p) return std::string("-");
+    std::snprintf(buffer, sizeof buffer, "%.3f", *p);
+    return std::string(buffer);
+  };
+  for (const CadStudyOrder& o : result.orders)
+    std::printf("%-10s %-16s %11d %10s %10s\n", o.faceType.c_str(), o.site.c_str(),
+                o.numDeflections, format(o.rmsOrder).c_str(), format(o.maxOrder).c_str());
+}
+
+// A CAD file without --levels: OpenCASCADE's own mesh at each deflection against the exact
+// surface (surfaces/cad_mesh_study.h).
+int RunCadStudy(const StudyArgs& args) {
+  if (!args.refine.empty() || !args.methods.empty() || args.jitter != 0.0)
+    return Fail(
+        "--refine, --methods and --jitter study patchlight's own grid meshes: give --levels to "
+        "study those on a CAD file (without it, study compares OpenCASCADE's mesh)");
+  for (double d : args.deflections)
+    if (!(d > 0.0 && d < 1.0))
+      return Fail("--deflections: expected fractions of the model's size in (0, 1), got " +
+                  std::to_string(d));
+  if (args.deflections.empty()) return Fail("--deflections: expected at least one value");
+  if (args.samplesPerTriangle < 0)
+    return Fail("--samples: expected a count >= 0, got " + std::to_string(args.samplesPerTriangle));
+  CadStudyOptions options;
+  options.mesh.deflections = args.deflections;
+  options.seed = args.seed;
+  options.samplesPerTriangle = args.samplesPerTriangle;
+  std::string error;
+  std::optional<CadModel> model = ReadCadFile(args.model.model, CadReadOptions{}, &error);
+  if (!model) return Fail(error);
+  CadStudyResult result;
+  if (!RunCadMeshStudy(args.model.model, *model, options, &result, &error)) return Fail(error);
+  if (!args.csvFile.empty() &&
+      !WriteFileAtomically(args.csvFile, CadStudyCsv(result, args.model.model), &error))
+    return Fail(error);
+  if (!args.jsonFile.empty() &&
+      !WriteFileAtomically(args.jsonFile, CadStudyJson(result, args.model.model, options), &error))
+    return Fail(error);
+  if (!args.quiet) PrintCadTable(result, args.model.model, options);
+  return std::fflush(stdout) == 0 ? 0 : Fail("cannot write to standard output");
+}
+
 int RunStudy(const StudyArgs& args) {
+  if (IsCadFileName(args.model.model) && !args.levelsGiven) return RunCadStudy(args);
+  if (args.deflectionsGiven)
+    return Fail("--deflections: only for a CAD file studied without --levels (OpenCASCADE's mesh)");
   StudyOptions options;
   options.levels = args.levels;
   options.jitter = args.jitter;
@@ -171,7 +245,13 @@ CommandRunner AddStudyCommand(CLI::App& app) {
       "vertex normals by each method and report the angle to the exact normal (degrees) at "
       "mesh vertices, boundary and near-degenerate vertices, and interior sample points, with "
       "the convergence order over the levels. For a subdivision cage, --refine K,... studies the "
-      "control cage refined K times against the exact limit normals (rows 'refined:<method>').");
+      "control cage refined K times against the exact limit normals (rows 'refined:<method>'). "
+      "A CAD file (.step, .iges, .brep) without --levels studies OpenCASCADE's own mesh instead: "
+      "BRepMesh_IncrementalMesh at each --deflections value (angular deflection 0.5 rad), its "
+      "node normals against the exact ones at mesh vertices, face boundaries and interior "
+      "samples (the blended normal against the exact normal at the blended (U,V), and at the "
+      "closest surface point), per face type; the CSV then has the columns model,deflection,"
+      "method,face_type,site,count,max_deg,rms_deg,mean_deg,p99_deg,triangles,max_dist_rel.");
   AddModelOptions(cmd, &args->model, /*modelRequired=*/true);
   CLI::Option* levels =
       cmd->add_option("--levels", args->levels, "Grid cells per patch edge, e.g. 8,16,32,64")
@@ -192,6 +272,12 @@ CommandRunner AddStudyCommand(CLI::App& app) {
                   "Comma-separated methods: face, uniform, area, angle, max, inv-edge, "
                   "sqrt-inv-edge (default: all)")
       ->delimiter(',');
+  CLI::Option* deflections =
+      cmd->add_option("--deflections", args->deflections,
+                      "CAD files: OpenCASCADE's linear deflections, fractions of the model's "
+                      "bounding-box diagonal, e.g. 1e-2,3e-3,1e-3,3e-4")
+          ->delimiter(',')
+          ->capture_default_str();
   cmd->add_option("--jitter", args->jitter,
                   "Move interior grid points by up to H*h in u and v (seeded; 0 <= H < 0.25)")
       ->capture_default_str();
@@ -203,8 +289,9 @@ CommandRunner AddStudyCommand(CLI::App& app) {
                   "Write model,level,method,site,count,max_deg,rms_deg,mean_deg,p99_deg");
   cmd->add_option("--json", args->jsonFile, "Write the rows and convergence orders as JSON");
   cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on standard output");
-  return [args, levels] {
+  return [args, levels, deflections] {
     args->levelsGiven = levels->count() > 0;
+    args->deflectionsGiven = deflections->count() > 0;
     return RunStudy(*args);
   };
 }

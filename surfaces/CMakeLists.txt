@@ -60,6 +60,8 @@ target_sources(surfaces PRIVATE
   cad_module.cpp
   dynamic_module.cpp
   cad_reader.cpp
+  cad_mesh.cpp
+  cad_mesh_study.cpp
 )
 set_source_files_properties(dynamic_module.cpp PROPERTIES COMPILE_DEFINITIONS
   "PATCHLIGHT_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";PATCHLIGHT_INSTALL_FULL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
@@ -88,14 +90,16 @@ target_link_libraries(surfaces
   PRIVATE patchlight_warnings Eigen3::Eigen OpenSubdiv::osdCPU TBB::tbb hwy::hwy)
 target_link_libraries(surfaces PRIVATE ${CMAKE_DL_LIBS})
 
-# patchlight_cad.so: the only code that includes OpenCASCADE (surfaces/cad/cad_module_impl.cpp).
+# patchlight_cad.so: the only code that includes OpenCASCADE (surfaces/cad/: the reader, and
+# cad_mesh_impl.cpp, OpenCASCADE's own tessellation for the normal study).
 # A MODULE: nothing links it; surfaces loads it by path when a CAD file is opened, so other
 # inputs never pay for loading OpenCASCADE's toolkits. It includes surfaces' headers but links
 # no patchlight archive (it hands back plain structs; the reader builds patches from them). In
 # the build tree it sits next to the patchlight program (PROJECT_BINARY_DIR).
 find_package(OCCT 7.6 REQUIRED COMPONENTS
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP TKIGES)
-add_library(patchlight_cad MODULE cad/cad_module_impl.cpp)
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP TKIGES
+  TKMesh)
+add_library(patchlight_cad MODULE cad/cad_module_impl.cpp cad/cad_mesh_impl.cpp)
 target_link_libraries(patchlight_cad PRIVATE patchlight_root glm::glm patchlight_warnings OCCT::OCCT)
 set_target_properties(patchlight_cad PROPERTIES
   PREFIX ""

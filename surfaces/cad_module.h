@@ -32,13 +32,18 @@
 #include "surfaces/trim_curve.h"
 #include "surfaces/trim_map.h"
 
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace patchlight {
 
 /// Bumped whenever CadModule or the types it passes change.
-inline constexpr int kCadModuleVersion = 1;
+inline constexpr int kCadModuleVersion = 2;
 /// The module's file name.
 inline constexpr const char* kCadModuleFile = "patchlight_cad.so";
 /// Its one exported symbol: extern "C" CadModule* patchlight_cad_module(int* version).
@@ -110,6 +115,34 @@ struct CadModelData {
   Bounds3 bounds;  ///< of the shape, from OpenCASCADE (model units)
 };
 
+/// How to tessellate a CAD file with OpenCASCADE's own mesher (BRepMesh_IncrementalMesh), as
+/// its viewers do.
+struct CadMeshOptions {
+  /// Linear deflections (chord-to-surface distance), each relative to the model's bounding-box
+  /// diagonal; one mesh per entry, each from a clean shape.
+  std::vector<double> deflections{1e-3};
+  /// Angular deflection (rad) between consecutive segments: OpenCASCADE's default.
+  double angularDeflection = 0.5;
+};
+
+/// One face's triangulation, in model space (the face's location applied).
+struct CadFaceMesh {
+  int face = 0;                       ///< CadFace::index (TopExp_Explorer order)
+  std::vector<glm::dvec3> positions;  ///< per node
+  std::vector<glm::dvec3> normals;    ///< per node, unit, as OpenCASCADE's viewer computes them
+  std::vector<glm::dvec2> uv;         ///< per node, the face's native (U,V)
+  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< counter-clockwise seen along normals
+  int surfaceNormalNodes = 0;  ///< nodes whose normal came from the surface, not from triangles
+};
+
+/// One tessellation of the whole shape.
+struct CadMeshData {
+  double deflection = 0.0;          ///< relative, as asked
+  double absoluteDeflection = 0.0;  ///< model units
+  std::vector<CadFaceMesh> faces;   ///< faces that have a triangulation with UV nodes
+  int facesWithoutMesh = 0;         ///< faces BRepMesh left untriangulated (or without UV)
+};
+
 /// What patchlight asks of OpenCASCADE. Functions return false with a one-line *error naming
 /// the path on failure and never throw.
 class CadModule {
@@ -117,6 +150,10 @@ class CadModule {
   /// Reads `path` (.step/.stp, .iges/.igs, .brep; by extension) into *out.
   virtual bool Read(const std::string& path, const CadReadOptions& options, CadModelData* out,
                     std::string* error) const = 0;
+  /// Reads `path` as Read does (same faces, same order) and tessellates it once per
+  /// options.deflections entry, in that order, into *out.
+  virtual bool Mesh(const std::string& path, const CadMeshOptions& options,
+                    std::vector<CadMeshData>* out, std::string* error) const = 0;
 
  protected:
   ~CadModule() = default;  // owned by the module: never deleted through this interface

@@ -78,16 +78,18 @@ std::vector<InteriorSample> MakeInteriorSamples(const PatchSet& surface, const N
   return samples;
 }
 
+}  // namespace
+
 // Writes a finite double with 17 significant digits (never NaN: non-finite becomes "null",
 // which no computed statistic produces).
-std::string Number(double x) {
+std::string StudyNumber(double x) {
   if (!std::isfinite(x)) return "null";
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", x);
   return buffer;
 }
 
-std::string JsonString(std::string_view s) {
+std::string StudyJsonString(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') {
@@ -104,14 +106,12 @@ std::string JsonString(std::string_view s) {
   return out + "\"";
 }
 
-std::string CsvField(std::string_view s) {
+std::string StudyCsvField(std::string_view s) {
   if (s.find_first_of(",\"\n") == std::string_view::npos) return std::string(s);
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
 }
-
-}  // namespace
 
 std::span<const StudySite> AllStudySites() {
   return kAllSites;
@@ -367,41 +367,42 @@ bool RunRefinedCageStudy(const SubdivisionSurface& surface, std::span<const int>
 
 std::string StudyCsv(const StudyResult& result, std::string_view model) {
   std::string csv = "model,level,method,site,count,max_deg,rms_deg,mean_deg,p99_deg\n";
-  const std::string name = CsvField(model);
+  const std::string name = StudyCsvField(model);
   for (const StudyRow& r : result.rows) {
     csv += name + "," + std::to_string(r.level) + "," + StudyMethodLabel(r.source, r.method) + "," +
            std::string(StudySiteName(r.site)) + "," + std::to_string(r.stats.count) + "," +
-           Number(r.stats.maxDeg) + "," + Number(r.stats.rmsDeg) + "," + Number(r.stats.meanDeg) +
-           "," + Number(r.stats.p99Deg) + "\n";
+           StudyNumber(r.stats.maxDeg) + "," + StudyNumber(r.stats.rmsDeg) + "," +
+           StudyNumber(r.stats.meanDeg) + "," + StudyNumber(r.stats.p99Deg) + "\n";
   }
   return csv;
 }
 
 std::string StudyJson(const StudyResult& result, std::string_view model,
                       const StudyOptions& options) {
-  auto optional = [](const std::optional<double>& x) { return x ? Number(*x) : "null"; };
+  auto optional = [](const std::optional<double>& x) { return x ? StudyNumber(*x) : "null"; };
   std::string json =
-      "{\n  \"model\": " + JsonString(model) + ",\n  \"jitter\": " + Number(options.jitter) +
+      "{\n  \"model\": " + StudyJsonString(model) +
+      ",\n  \"jitter\": " + StudyNumber(options.jitter) +
       ",\n  \"seed\": " + std::to_string(options.seed) +
       ",\n  \"samples_per_triangle\": " + std::to_string(options.samplesPerTriangle) +
       ",\n  \"rows\": [";
   for (size_t k = 0; k < result.rows.size(); ++k) {
     const StudyRow& r = result.rows[k];
     json += std::string(k ? "," : "") + "\n    {\"level\": " + std::to_string(r.level) +
-            ", \"method\": " + JsonString(StudyMethodLabel(r.source, r.method)) +
-            ", \"site\": " + JsonString(StudySiteName(r.site)) +
+            ", \"method\": " + StudyJsonString(StudyMethodLabel(r.source, r.method)) +
+            ", \"site\": " + StudyJsonString(StudySiteName(r.site)) +
             ", \"count\": " + std::to_string(r.stats.count) +
-            ", \"max_deg\": " + Number(r.stats.maxDeg) +
-            ", \"rms_deg\": " + Number(r.stats.rmsDeg) +
-            ", \"mean_deg\": " + Number(r.stats.meanDeg) +
-            ", \"p99_deg\": " + Number(r.stats.p99Deg) + "}";
+            ", \"max_deg\": " + StudyNumber(r.stats.maxDeg) +
+            ", \"rms_deg\": " + StudyNumber(r.stats.rmsDeg) +
+            ", \"mean_deg\": " + StudyNumber(r.stats.meanDeg) +
+            ", \"p99_deg\": " + StudyNumber(r.stats.p99Deg) + "}";
   }
   json += "\n  ],\n  \"orders\": [";
   for (size_t k = 0; k < result.orders.size(); ++k) {
     const ConvergenceOrder& o = result.orders[k];
     json += std::string(k ? "," : "") +
-            "\n    {\"method\": " + JsonString(StudyMethodLabel(o.source, o.method)) +
-            ", \"site\": " + JsonString(StudySiteName(o.site)) +
+            "\n    {\"method\": " + StudyJsonString(StudyMethodLabel(o.source, o.method)) +
+            ", \"site\": " + StudyJsonString(StudySiteName(o.site)) +
             ", \"levels\": " + std::to_string(o.numLevels) +
             ", \"exact\": " + (o.exact ? "true" : "false") +
             ", \"rms_order\": " + optional(o.rmsOrder) +

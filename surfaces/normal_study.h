@@ -162,4 +162,10 @@ std::string StudyCsv(const StudyResult& result, std::string_view model);
 std::string StudyJson(const StudyResult& result, std::string_view model,
                       const StudyOptions& options);
 
+/// The outputs' formatting, shared with the CAD mesh study: a finite double with 17 significant
+/// digits ("null" if not finite), a JSON string literal, a CSV field (quoted where needed).
+std::string StudyNumber(double x);
+std::string StudyJsonString(std::string_view s);
+std::string StudyCsvField(std::string_view s);
+
 }  // namespace patchlight

@@ -8,6 +8,8 @@
 // evaluation of the original, and only then moved by the location.
 #include "surfaces/cad_module.h"
 
+#include "surfaces/cad/cad_mesh_impl.h"
+
 #include <BRepBndLib.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_WireExplorer.hxx>
@@ -551,6 +553,20 @@ bool ReadShape(const std::string& path, const std::string& ext, TopoDS_Shape& sh
   return false;
 }
 
+// The shape's bounding box into *bounds and its diagonal (the model's size; never 0).
+double ShapeSize(const TopoDS_Shape& shape, Bounds3* bounds) {
+  Bnd_Box box;
+  BRepBndLib::Add(shape, box);
+  if (!box.IsVoid()) {
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    bounds->Extend(glm::dvec3(x0, y0, z0));
+    bounds->Extend(glm::dvec3(x1, y1, z1));
+  }
+  const glm::dvec3 d = bounds->Diagonal();
+  return std::max(std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z), 1e-300);
+}
+
 class CadModuleImpl final : public CadModule {
  public:
   bool Read(const std::string& path, const CadReadOptions& options, CadModelData* out,
@@ -568,16 +584,7 @@ class CadModuleImpl final : public CadModule {
         if (error) *error = path + ": " + why;
         return false;
       }
-      Bnd_Box box;
-      BRepBndLib::Add(shape, box);
-      if (!box.IsVoid()) {
-        double x0, y0, z0, x1, y1, z1;
-        box.Get(x0, y0, z0, x1, y1, z1);
-        out->bounds.Extend(glm::dvec3(x0, y0, z0));
-        out->bounds.Extend(glm::dvec3(x1, y1, z1));
-      }
-      const glm::dvec3 d = out->bounds.Diagonal();
-      const double size = std::max(std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z), 1e-300);
+      const double size = ShapeSize(shape, &out->bounds);
       int index = 0;
       for (TopExp_Explorer x(shape, TopAbs_FACE); x.More(); x.Next(), ++index) {
         try {
@@ -598,6 +605,36 @@ class CadModuleImpl final : public CadModule {
       why = e.what();
     }
     if (error) *error = path + ": OpenCASCADE failed: " + why;
+    return false;
+  }
+
+  bool Mesh(const std::string& path, const CadMeshOptions& options, std::vector<CadMeshData>* out,
+            std::string* error) const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SilenceMessenger();
+    out->clear();
+    std::string why;
+    try {
+      const std::string ext = Lowercase(std::filesystem::path(path).extension().string());
+      TopoDS_Shape shape;
+      CadModelData data;
+      if (!ReadShape(path, ext, shape, data, why)) {
+        if (error) *error = path + ": " + why;
+        return false;
+      }
+      // The size Read computes, before any triangulation could change the box.
+      const double size = ShapeSize(shape, &data.bounds);
+      if (MeshShape(shape, size, options, out, &why)) return true;
+      out->clear();
+      if (error) *error = path + ": " + why;
+      return false;
+    } catch (const Standard_Failure& e) {
+      why = FailureText(e);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    out->clear();
+    if (error) *error = path + ": OpenCASCADE's mesher failed: " + why;
     return false;
   }
 
