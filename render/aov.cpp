@@ -271,8 +271,11 @@ void WriteTileAovs(const TileSamples& samples, std::span<const DicedPatch* const
             // either is missing (measure zero) or the lookup finds no triangle.
             double angle = 0.0;
             MeshPoint mp;
-            if (defined && mesh && !mesh->mesh.positions.empty() &&
-                LookupMesh(*mesh, dp.patch, sc.uv[i], &mp))
+            if (defined && mesh && mesh->external) {
+              if (auto n = mesh->external->NormalAt(dp.patch, sc.uv[i]))
+                angle = ErrorAngleDegrees(nm * *n, exact);
+            } else if (defined && mesh && !mesh->mesh.positions.empty() &&
+                       LookupMesh(*mesh, dp.patch, sc.uv[i], &mp))
               angle = ErrorAngleDegrees(nm * MeshNormalAt(*mesh, mp), exact);
             o[0] = std::isfinite(angle) ? float(angle) : 0.0f;
             break;

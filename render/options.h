@@ -2,12 +2,14 @@
 #pragma once
 
 #include "render/limits.h"
+#include "surfaces/mesh_normal_source.h"
 #include "surfaces/mesh_normals.h"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -90,6 +92,10 @@ struct RenderOptions {
   /// comes from the fine dicing; only the normal (or Gouraud's colour) comes from the mesh.
   NormalMethod meshNormals = NormalMethod::Area;
   int meshLevel = 8;  ///< 1..kMaxRenderMeshLevel
+  /// Per object (by index; missing or null: none), a mesh that replaces the NormalMesh in the
+  /// facet, phong-mesh and error modes, e.g. OpenCASCADE's own mesh of a CAD file
+  /// (surfaces/cad_mesh.h); meshNormals and meshLevel do not apply to such an object.
+  std::vector<std::shared_ptr<const MeshNormalSource>> externalMeshes{};
   /// Error mode: the colour map spans [0, maxErrorDegrees]; 0 means the largest visible error.
   double maxErrorDegrees = 0.0;
   bool errorLogScale = false;  ///< Error mode: a logarithmic colour scale (3 decades)

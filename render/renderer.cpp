@@ -127,8 +127,14 @@ std::string DescribeRender(const RenderOptions& o) {
   if (o.exactHits && (o.mode == RenderMode::Phong || o.mode == RenderMode::Normals))
     s << ", exact hits";
   s << ", seed " << o.seed;
-  if (ModeShadesMesh(o.mode))
-    s << ", mesh normals " << NormalMethodName(o.meshNormals) << " at level " << o.meshLevel;
+  if (ModeShadesMesh(o.mode)) {
+    const auto external = std::find_if(o.externalMeshes.begin(), o.externalMeshes.end(),
+                                       [](const auto& m) { return m != nullptr; });
+    if (external != o.externalMeshes.end())
+      s << ", mesh normals " << (*external)->Label();
+    else
+      s << ", mesh normals " << NormalMethodName(o.meshNormals) << " at level " << o.meshLevel;
+  }
   return s.str();
 }
 

@@ -296,6 +296,11 @@ glm::vec3 Lit(const ShadingSetup& s, const PatchGroup& g, const WorldPoint& w, g
 glm::dvec3 MeshNormalToWorld(const ShadingSetup& s, const PatchGroup& g, const WorldPoint& w,
                              bool face) {
   const ShadingMesh& mesh = s.meshes[g.diced.object];
+  if (mesh.external) {
+    const std::optional<glm::dvec3> n = face ? mesh.external->FaceNormalAt(g.diced.patch, w.uv)
+                                             : mesh.external->NormalAt(g.diced.patch, w.uv);
+    return n ? s.normalFromObject[g.diced.object] * *n : glm::dvec3(0.0);
+  }
   MeshPoint mp;
   if (!LookupMesh(mesh, g.diced.patch, w.uv, &mp)) return glm::dvec3(0.0);
   return s.normalFromObject[g.diced.object] * (face ? mp.faceNormal : MeshNormalAt(mesh, mp));
@@ -539,6 +544,19 @@ bool MakeShadingSetup(const Scene& scene, const Camera& camera, const RenderOpti
   MeshOptions meshOptions;
   meshOptions.level = options.meshLevel;
   for (size_t o = 0; o < scene.objects.size(); ++o) {
+    if (o < options.externalMeshes.size() && options.externalMeshes[o]) {
+      if (options.mode == RenderMode::Gouraud) {
+        if (error)
+          *error = "gouraud lights patchlight's own mesh vertices; " +
+                   options.externalMeshes[o]->Label() +
+                   " can be shown by phong-mesh, facet or error";
+        return false;
+      }
+      ShadingMesh sm;
+      sm.external = options.externalMeshes[o];
+      s.meshes.push_back(std::move(sm));
+      continue;
+    }
     std::optional<NormalMesh> mesh =
         MakeNormalMesh(*scene.objects[o].surface, meshOptions, options.meshNormals, error);
     if (!mesh) return false;

@@ -48,6 +48,8 @@ struct ShadingMesh {
   std::vector<std::int32_t> gridVertex;
   /// Gouraud: each mesh vertex lit in world space with the method's vertex normal, two-sided.
   std::vector<glm::vec3> vertexColour;
+  /// RenderOptions::externalMeshes' entry: when set, `mesh` is empty and normals come from it.
+  std::shared_ptr<const MeshNormalSource> external;
 };
 
 /// Where a sample falls in a ShadingMesh: three mesh vertices (possibly repeated, at a pole),

@@ -3,6 +3,7 @@ add_executable(patchlight)
 target_sources(patchlight PRIVATE
   patchlight_main.cpp
   cli_render.cpp
+  cli_cad_mesh.cpp
   cli_shorthands.cpp
   cli_eval.cpp
   cli_info.cpp

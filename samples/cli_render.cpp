@@ -6,6 +6,7 @@
 // are framed from a three-quarter view above; without lights a key and a fill light are placed
 // relative to that camera.
 #include "samples/cli.h"
+#include "samples/cli_cad_mesh.h"
 #include "samples/cli_model.h"
 #include "samples/cli_shorthands.h"
 #include "samples/progress_bar.h"
@@ -57,6 +58,7 @@ struct RenderArgs {
   std::optional<uint32_t> seed;
   std::optional<int> threads;
   std::string normals;
+  double deflection = 1e-3;  // --normals occt: OpenCASCADE's linear deflection, of the size
   std::optional<int> level;
   std::optional<double> maxError;
   bool logScale = false;
@@ -78,7 +80,8 @@ bool ParseOptionFlags(const RenderArgs& args, RenderSettings* s, std::string* er
   if (args.exactHits) s->exactHits = true;
   s->seed = args.seed;
   s->threads = args.threads;
-  if (!args.normals.empty()) s->meshNormals = ParseNormalMethod(args.normals);
+  if (!args.normals.empty() && args.normals != kOcctNormals)
+    s->meshNormals = ParseNormalMethod(args.normals);
   s->meshLevel = args.level;
   s->maxErrorDegrees = args.maxError;
   if (args.logScale) s->errorLogScale = true;
@@ -257,9 +260,8 @@ void PrintSummary(const std::string& output, const RenderOptions& options, const
                output.c_str(), options.width, options.height, stats.samplesPerPixel, stats.patches,
                static_cast<long long>(stats.micropolygons), stats.totalSeconds, writeSeconds);
   if (options.mode == RenderMode::Error)
-    std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s, level %d)\n",
-                 stats.maxErrorDegrees, std::string(NormalMethodName(options.meshNormals)).c_str(),
-                 options.meshLevel);
+    std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s)\n",
+                 stats.maxErrorDegrees, ErrorCaption(options)[1].c_str());
 }
 
 int RunRender(const RenderArgs& args) {
@@ -278,7 +280,10 @@ int RunRender(const RenderArgs& args) {
   std::vector<std::shared_ptr<const PatchSet>> surfaces;
   std::vector<std::string> inputs{input};
   if (!LoadSurfaces(*file, args.model.scheme, &surfaces, &inputs, &error)) return Fail(error);
-  const ResolvedRender render = Resolve(settings, file->materials, file->objects, surfaces);
+  ResolvedRender render = Resolve(settings, file->materials, file->objects, surfaces);
+  if (args.normals == kOcctNormals &&
+      !AttachOcctMeshes(*file, surfaces, args.deflection, &render.options, &error))
+    return Fail(error);
   if (!CheckLookAt(render.scene.camera, args.up, &error)) return Fail(error);
 
   // 3. Where the image goes: never over one of the inputs, and in a format that holds it.
@@ -378,11 +383,19 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   // The mesh modes (facet, gouraud, phong-mesh, error) and the error heat map.
   std::vector<std::string> methods;
   for (NormalMethod m : AllNormalMethods()) methods.emplace_back(NormalMethodName(m));
+  const std::string methodNames =
+      JoinNames(std::vector<std::string_view>(methods.begin(), methods.end()));
+  methods.emplace_back(kOcctNormals);
   cmd->add_option("--normals", args->normals,
                   "Mesh-derived normals of the mesh modes (facet, gouraud, phong-mesh, error): " +
-                      JoinNames(std::vector<std::string_view>(methods.begin(), methods.end())) +
-                      " (default area)")
+                      methodNames +
+                      " (default area); or occt, CAD files only (not gouraud): OpenCASCADE's own "
+                      "mesh at --deflection with the normals its viewer shades with")
       ->check(CLI::IsMember(methods));
+  cmd->add_option("--deflection", args->deflection,
+                  "--normals occt: OpenCASCADE's linear deflection, a fraction of the model's "
+                  "bounding-box diagonal (angular deflection 0.5 rad)")
+      ->capture_default_str();
   cmd->add_option("--level", args->level,
                   "Cells per patch edge of the mesh modes' normal mesh (default 8)")
       ->check(CLI::Range(1, kMaxRenderMeshLevel));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace patchlight {
@@ -195,6 +196,12 @@ std::optional<glm::dvec3> CadMeshNormals::FaceNormalAt(int patch, glm::dvec2 st)
       glm::cross(m->positions[t[1]] - m->positions[t[0]], m->positions[t[2]] - m->positions[t[0]]);
   const double len = glm::length(n);
   return len > 0.0 ? std::optional<glm::dvec3>(n / len) : std::nullopt;
+}
+
+std::string CadMeshNormals::Label() const {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "occt, deflection %.3g", mesh_.deflection);
+  return buffer;
 }
 
 }  // namespace patchlight

@@ -18,6 +18,7 @@
 
 #include "surfaces/cad_module.h"
 #include "surfaces/cad_reader.h"
+#include "surfaces/mesh_normal_source.h"
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -92,16 +93,18 @@ glm::dvec3 Blend(const std::vector<glm::dvec3>& values, const std::array<std::ui
 
 /// OpenCASCADE's mesh as a normal source looked up by (patch, s, t): the renderer's error mode
 /// and mesh shading read it in place of patchlight's own grid mesh.
-class CadMeshNormals {
+class CadMeshNormals final : public MeshNormalSource {
  public:
   CadMeshNormals(const CadModel& model, CadMeshData mesh);
 
   /// The mesh's interpolated unit normal (object space) at patch `patch`'s (s,t): the face's
   /// (U,V) there, its mesh triangle, the blend of its node normals. nullopt where the patch's
   /// face has no mesh.
-  std::optional<glm::dvec3> NormalAt(int patch, glm::dvec2 st) const;
+  std::optional<glm::dvec3> NormalAt(int patch, glm::dvec2 st) const override;
   /// The unit normal of that triangle (flat shading of the same mesh).
-  std::optional<glm::dvec3> FaceNormalAt(int patch, glm::dvec2 st) const;
+  std::optional<glm::dvec3> FaceNormalAt(int patch, glm::dvec2 st) const override;
+  /// "occt, deflection D" (relative to the model's diagonal).
+  std::string Label() const override;
 
   const CadMeshData& Data() const { return mesh_; }
 

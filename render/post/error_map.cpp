@@ -103,6 +103,8 @@ PixelRect ErrorColorBarPanel(int width, int height, size_t captionLines) {
 }
 
 std::vector<std::string> ErrorCaption(const RenderOptions& options) {
+  for (const auto& external : options.externalMeshes)
+    if (external) return {"normal error:", external->Label()};
   return {"normal error:", std::string(NormalMethodName(options.meshNormals)) + ", level " +
                                std::to_string(options.meshLevel)};
 }

@@ -79,7 +79,8 @@ int ErrorColorBarStripWidth(int width, int height);
 /// of caption (its panel, inside the strip, whatever the scale); empty when no bar is drawn.
 PixelRect ErrorColorBarPanel(int width, int height, size_t captionLines);
 
-/// The caption ColourErrorRender puts under the bar: {"normal error:", "<method>, level <n>"}.
+/// The caption ColourErrorRender puts under the bar: {"normal error:", "<method>, level <n>"},
+/// or the first external mesh's label (RenderOptions::externalMeshes) in place of the second.
 std::vector<std::string> ErrorCaption(const RenderOptions& options);
 
 /// Draws the colour bar in the bottom-right corner, inside the strip: the title ("error, deg"),

@@ -1,0 +1,43 @@
+// OpenCASCADE's mesh of the CAD objects as the mesh modes' normal source.
+#include "samples/cli_cad_mesh.h"
+
+#include "surfaces/cad_mesh.h"
+
+namespace patchlight {
+
+bool AttachOcctMeshes(const SceneFile& file,
+                      const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
+                      double deflection, RenderOptions* options, std::string* error) {
+  if (!(deflection > 0.0 && deflection < 1.0)) {
+    *error = "--deflection: expected a fraction of the model's size in (0, 1), got " +
+             std::to_string(deflection);
+    return false;
+  }
+  options->externalMeshes.assign(file.objects.size(), nullptr);
+  for (size_t o = 0; o < file.objects.size() && o < surfaces.size(); ++o) {
+    const std::string& path = file.objects[o].model;
+    if (!IsCadFileName(path)) {
+      *error = "--normals occt: " + path +
+               " is not a CAD file (.step, .stp, .iges, .igs, .brep): only those have "
+               "OpenCASCADE's mesh";
+      return false;
+    }
+    // The reader is deterministic: this second reading gives the patches already loaded, in the
+    // same order, with the face of each (checked by the count).
+    std::optional<CadModel> model = ReadCadFile(path, CadReadOptions{}, error);
+    if (!model) return false;
+    if (model->surface->NumPatches() != surfaces[o]->NumPatches()) {
+      *error = path + ": a second reading gave " + std::to_string(model->surface->NumPatches()) +
+               " patches, not " + std::to_string(surfaces[o]->NumPatches());
+      return false;
+    }
+    std::optional<std::vector<CadMeshData>> meshes =
+        MeshCadFile(path, CadMeshOptions{.deflections = {deflection}}, error);
+    if (!meshes) return false;
+    options->externalMeshes[o] =
+        std::make_shared<const CadMeshNormals>(*model, std::move(meshes->front()));
+  }
+  return true;
+}
+
+}  // namespace patchlight

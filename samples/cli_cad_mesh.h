@@ -1,0 +1,25 @@
+// `render --normals occt`: OpenCASCADE's own mesh of each CAD object replaces patchlight's grid
+// mesh in the mesh modes (facet, phong-mesh, error).
+#pragma once
+
+#include "render/options.h"
+#include "render/scene/scene_file.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace patchlight {
+
+/// The --normals value that selects OpenCASCADE's mesh.
+inline constexpr const char* kOcctNormals = "occt";
+
+/// Meshes every object of `file` with OpenCASCADE at `deflection` (relative to its model's
+/// diagonal) and sets options->externalMeshes; `surfaces` are the objects' loaded surfaces,
+/// whose patches the meshes must match. False and one line if an object is not a CAD file or
+/// its mesh fails.
+bool AttachOcctMeshes(const SceneFile& file,
+                      const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
+                      double deflection, RenderOptions* options, std::string* error);
+
+}  // namespace patchlight
