@@ -9,6 +9,10 @@ against N (grid cells per patch edge; 2^k for a cage refined k times). The legen
 convergence order p, error ~ N^-p, from the least-squares slope of log(error) against log(N) --
 the same fit `patchlight study` prints. Methods that are exact (every error <= 1e-9 degrees,
 the study's kExactDegrees) are drawn but labelled "exact" instead of an order.
+A CSV of `patchlight study part.step` (OpenCASCADE's own mesh; columns with deflection and
+face_type) is drawn the same way with one line per face type against the deflection (fraction
+of the model's size), the order p read as error ~ deflection^p; its sites are vertex, boundary,
+interior-sample and interior-closest.
 The image is written to a temporary file beside the output and renamed into place.
 """
 import argparse
@@ -27,24 +31,37 @@ SITES = ["vertex", "interior-sample", "boundary", "near-degenerate", "extraordin
 EXACT_DEGREES = 1e-9
 COLUMNS = ["model", "level", "method", "site", "count", "max_deg", "rms_deg", "mean_deg",
            "p99_deg"]
+CAD_SITES = ["vertex", "boundary", "interior-sample", "interior-closest"]
+CAD_COLUMNS = ["model", "deflection", "method", "face_type", "site", "count", "max_deg",
+               "rms_deg", "mean_deg", "p99_deg", "triangles", "max_dist_rel"]
 
 
 def read_rows(path):
+    """The rows, and whether they are a CAD study's (x = deflection, one line per face type)."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        if reader.fieldnames != COLUMNS:
-            sys.exit(f"{path}:1: expected the columns {','.join(COLUMNS)}, "
+        cad = reader.fieldnames == CAD_COLUMNS
+        if reader.fieldnames != COLUMNS and not cad:
+            sys.exit(f"{path}:1: expected the columns {','.join(COLUMNS)} "
+                     f"(or a CAD study's {','.join(CAD_COLUMNS)}), "
                      f"got {','.join(reader.fieldnames or [])}")
         rows = []
         for line, row in enumerate(reader, start=2):
             try:
-                row["level"] = int(row["level"])
-                for key in COLUMNS[4:]:
+                if cad:
+                    # The plot's x is the deflection, its lines the face types.
+                    row["level"] = float(row["deflection"])
+                    row["method"] = row["face_type"]
+                    numbers = CAD_COLUMNS[5:]
+                else:
+                    row["level"] = int(row["level"])
+                    numbers = COLUMNS[4:]
+                for key in numbers:
                     row[key] = float(row[key])
             except ValueError as e:
-                sys.exit(f"{path}:{line}: expected numbers in level..p99_deg ({e})")
+                sys.exit(f"{path}:{line}: expected numbers in the numeric columns ({e})")
             rows.append(row)
-    return rows
+    return rows, cad
 
 
 def order(levels, errors):
@@ -65,17 +82,18 @@ def main():
     parser.add_argument("csv", help="a CSV written by `patchlight study --csv`")
     parser.add_argument("-o", "--output", default="study.png", help="image file (png, pdf, svg)")
     parser.add_argument("--metric", default="rms", choices=["rms", "max", "mean", "p99"])
-    parser.add_argument("--sites", default=",".join(SITES),
+    parser.add_argument("--sites", default="",
                         help="comma-separated sites to plot (default: all present)")
     args = parser.parse_args()
 
-    rows = read_rows(args.csv)
+    rows, cad = read_rows(args.csv)
+    all_sites = CAD_SITES if cad else SITES
     if not rows:
         sys.exit(f"{args.csv}: no rows to plot")
-    wanted = [s for s in args.sites.split(",") if s]
+    wanted = [s for s in args.sites.split(",") if s] or all_sites
     for s in wanted:
-        if s not in SITES:
-            sys.exit(f"--sites: unknown site '{s}', expected one of {','.join(SITES)}")
+        if s not in all_sites:
+            sys.exit(f"--sites: unknown site '{s}', expected one of {','.join(all_sites)}")
     sites = [s for s in wanted if any(r["site"] == s for r in rows)]
     if not sites:
         sys.exit(f"{args.csv}: none of the sites {','.join(wanted)} has rows")
@@ -95,20 +113,27 @@ def main():
                 label = f"{method} (exact)"
             else:
                 p = order(levels, errors)
+                if p is not None and cad:
+                    p = -p  # error ~ deflection^p: the slope itself
                 label = f"{method} (p = {p:.2f})" if p is not None else method
             # An exact zero cannot sit on a log axis: draw it far below the exactness bar.
             shown = [e if e > 0 else EXACT_DEGREES * 1e-6 for e in errors]
             ax.loglog(levels, shown, marker="o", label=label)
         levels = sorted({r["level"] for r in rows})
         ax.set_xticks(levels)
-        ax.set_xticklabels([str(n) for n in levels])
+        ax.set_xticklabels([f"{n:g}" for n in levels])
         ax.minorticks_off()
         ax.set_title(site)
-        ax.set_xlabel("N (grid cells per patch edge)")
+        if cad:
+            ax.invert_xaxis()  # finer meshes to the right, as for N
+            ax.set_xlabel("OpenCASCADE deflection (fraction of the model's size)")
+        else:
+            ax.set_xlabel("N (grid cells per patch edge)")
         ax.set_ylabel(f"{args.metric} angle error (degrees)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize="small")
-    fig.suptitle(f"{rows[0]['model']}: mesh normals against exact normals")
+    what = "OpenCASCADE's mesh normals" if cad else "mesh normals"
+    fig.suptitle(f"{rows[0]['model']}: {what} against exact normals")
     fig.tight_layout()
 
     out_dir = os.path.dirname(os.path.abspath(args.output))

@@ -141,6 +141,7 @@ struct CadMeshData {
   double absoluteDeflection = 0.0;  ///< model units
   std::vector<CadFaceMesh> faces;   ///< faces that have a triangulation with UV nodes
   int facesWithoutMesh = 0;         ///< faces BRepMesh left untriangulated (or without UV)
+  double meshSeconds = 0.0;         ///< wall time of BRepMesh_IncrementalMesh alone (benchmarks)
 };
 
 /// What patchlight asks of OpenCASCADE. Functions return false with a one-line *error naming

@@ -8,6 +8,7 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
+#include <TopoDS_Vertex.hxx>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -58,7 +59,7 @@ SurfaceSample At(const CadModel& m, const PatchPoint& p) {
   return s;
 }
 
-// The largest edge tolerance of screw.step as OpenCASCADE reads it (model units).
+// The largest edge or vertex tolerance of a STEP file as OpenCASCADE reads it (model units).
 double MaxEdgeTolerance(const std::string& path) {
   STEPControl_Reader r;
   EXPECT_EQ(r.ReadFile(path.c_str()), IFSelect_RetDone);
@@ -66,6 +67,8 @@ double MaxEdgeTolerance(const std::string& path) {
   double tol = 0.0;
   for (TopExp_Explorer x(r.OneShape(), TopAbs_EDGE); x.More(); x.Next())
     tol = std::max(tol, BRep_Tool::Tolerance(TopoDS::Edge(x.Current())));
+  for (TopExp_Explorer x(r.OneShape(), TopAbs_VERTEX); x.More(); x.Next())
+    tol = std::max(tol, BRep_Tool::Tolerance(TopoDS::Vertex(x.Current())));
   return tol;
 }
 
@@ -73,7 +76,10 @@ double MaxEdgeTolerance(const std::string& path) {
 // patch at the same (U,V) must be there too, within 1e-9 of the size (the conversion is exact to
 // ~1e-14; 1e-9 is the reader's own position tolerance). Nodes on the face's edges are points of
 // the edge's 3-D curve, which meets the surface at the pcurve's (U,V) only within the edge's
-// tolerance: those are held to the largest edge tolerance of the file.
+// tolerance: |C(t) − S(p(t))| ≤ tol at the edge's own parameter t (OpenCASCADE's SameParameter
+// contract), and BRepMesh may give a boundary node the (U,V) of the pcurve at a parameter that
+// is itself only within tol of the 3-D point's. Two such steps: boundary nodes are held to twice
+// the file's largest edge or vertex tolerance (screw.step: 3e-4 mm; measured 4.8e-4).
 TEST(CadMesh, NodesLieOnTheConvertedSurface) {
   const std::string path = Part("screw.step");
   const CadModel model = Read(path);
@@ -96,7 +102,7 @@ TEST(CadMesh, NodesLieOnTheConvertedSurface) {
         if (n == 1) boundary[e.first] = boundary[e.second] = true;
       for (size_t i = 0; i < m.positions.size(); ++i, ++nodes) {
         const double d = glm::length(m.positions[i] - At(model, faces.Locate(s, m.uv[i])).P);
-        EXPECT_LE(d, boundary[i] ? edgeTol + 1e-9 * size : 1e-9 * size)
+        EXPECT_LE(d, boundary[i] ? 2.0 * edgeTol + 1e-9 * size : 1e-9 * size)
             << "face " << m.face << " node " << i << (boundary[i] ? " (boundary)" : "");
       }
     }
@@ -136,33 +142,117 @@ TEST(CadMesh, RenderLookupReturnsTheMeshNormals) {
   EXPECT_GT(checked, 500);
 }
 
-// Diagnostic: in-trim random points through the render lookup.
-TEST(CadMesh, RenderLookupInsideTheTrims) {
+CadStudyResult StudyScrew(std::vector<double> deflections) {
   const std::string path = Part("screw.step");
   const CadModel model = Read(path);
-  std::vector<CadMeshData> meshes = Mesh(path, {1e-3});
-  const CadMeshNormals normals(model, std::move(meshes[0]));
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int p = 0; p < model.surface->NumPatches(); ++p) {
-    const PatchTrim* trim = model.surface->Trim(p);
-    double worst = 0.0;
-    glm::dvec2 where(0.0);
-    for (int k = 0; k < 20000; ++k) {
-      const glm::dvec2 st(unit(rng), unit(rng));
-      if (trim && !trim->Contains(st)) continue;
-      const SurfaceSample s = At(model, {p, st});
-      if (!s.normalDefined) continue;
-      auto n = normals.NormalAt(p, st);
-      if (!n) continue;
-      const double e = AngleDegrees(*n, s.N);
-      if (e > worst) worst = e, where = st;
+  CadStudyOptions options;
+  options.mesh.deflections = std::move(deflections);
+  CadStudyResult result;
+  std::string error;
+  EXPECT_TRUE(RunCadMeshStudy(path, model, options, &result, &error)) << error;
+  return result;
+}
+
+const CadStudyRow* Find(const CadStudyResult& r, double deflection, const std::string& type,
+                        const std::string& site) {
+  for (const CadStudyRow& row : r.rows)
+    if (row.deflection == deflection && row.faceType == type && row.site == site) return &row;
+  return nullptr;
+}
+
+// Node normals are the surface's normals at the nodes' own (U,V), stored in single precision:
+// a unit vector rounded per component by 2^-24 turns by at most √3·2^-24 rad ≈ 5.9e-6°, the
+// bound here, at every face type, reversed faces included (6 of screw.step's 10). A planar
+// face's normal is constant, so its blended normal inside every triangle is exact to the same
+// bound. (With reversed faces left unflipped the vertex error is 180°; with the location
+// ignored or the blend wrong, the plane's interior error is not ~0.)
+TEST(CadMeshStudy, NodeNormalsAndPlanesAreExactToFloatRounding) {
+  constexpr double kFloatRoundingDeg = 5.9e-6;
+  const CadStudyResult r = StudyScrew({1e-3});
+  ASSERT_FALSE(r.rows.empty());
+  int planeRows = 0;
+  for (const CadStudyRow& row : r.rows) {
+    EXPECT_GT(row.stats.count, 0);
+    if (row.site == "vertex" || row.site == "boundary") {
+      EXPECT_LE(row.stats.maxDeg, kFloatRoundingDeg) << row.faceType << " " << row.site;
     }
-    std::printf("patch %d face %d (%s): worst %.4g deg at (%.6g, %.6g) -> UV (%.6g, %.6g)\n", p,
-                model.faces[model.patchFace[p]].index,
-                model.faces[model.patchFace[p]].surfaceType.c_str(), worst, where.x, where.y,
-                trim->faceFromPatch.Apply(where).x, trim->faceFromPatch.Apply(where).y);
+    if (row.faceType == "plane") {
+      ++planeRows;
+      EXPECT_LE(row.stats.maxDeg, kFloatRoundingDeg) << row.site;
+    }
   }
+  EXPECT_GE(planeRows, 3);  // boundary, interior-sample, interior-closest
+}
+
+// Finer meshes shade closer to the surface: at the interior samples of all faces, the rms and
+// the maximum do not grow from one deflection to the next finer one by more than 5 % (seeded
+// samples differ per deflection, and where the 0.5 rad angular deflection governs, two
+// deflections can give nearly the same mesh), and over the whole range (1e-2 → 3e-4, a factor
+// 33) they fall by at least 2 (measured 4.8 and 7.1). The mesh's distance from the surface
+// (closest points) stays below the deflection asked for.
+TEST(CadMeshStudy, ErrorFallsWithTheDeflectionOnScrew) {
+  const std::vector<double> d = kDefaultCadStudyDeflections;
+  const CadStudyResult r = StudyScrew(d);
+  std::vector<double> rms, max;
+  for (double x : d) {
+    const CadStudyRow* row = Find(r, x, "all", "interior-sample");
+    ASSERT_TRUE(row) << x;
+    rms.push_back(row->stats.rmsDeg);
+    max.push_back(row->stats.maxDeg);
+    const CadStudyRow* closest = Find(r, x, "all", "interior-closest");
+    ASSERT_TRUE(closest);
+    EXPECT_LE(closest->maxDistance, x) << x;
+  }
+  for (size_t k = 1; k < d.size(); ++k) {
+    EXPECT_LE(rms[k], 1.05 * rms[k - 1]) << d[k];
+    EXPECT_LE(max[k], 1.05 * max[k - 1]) << d[k];
+  }
+  EXPECT_LE(rms.back(), 0.5 * rms.front());
+  EXPECT_LE(max.back(), 0.5 * max.front());
+}
+
+// The CSV: its header, 12 fields per row, one row per (deflection, type, site) present, "all"
+// rows for every deflection, and JSON that names the same number of rows.
+TEST(CadMeshStudy, CsvColumns) {
+  const CadStudyResult r = StudyScrew({1e-2, 1e-3});
+  const std::string csv = CadStudyCsv(r, "screw.step");
+  std::istringstream in(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line,
+            "model,deflection,method,face_type,site,count,max_deg,rms_deg,mean_deg,p99_deg,"
+            "triangles,max_dist_rel");
+  size_t rows = 0;
+  std::map<double, int> allRows;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 12u);
+    EXPECT_EQ(f[0], "screw.step");
+    EXPECT_EQ(f[2], "occt");
+    if (f[3] == "all") allRows[std::stod(f[1])] += 1;
+  }
+  EXPECT_EQ(rows, r.rows.size());
+  EXPECT_EQ(allRows.size(), 2u);
+  for (const auto& [d, n] : allRows) EXPECT_EQ(n, 4) << d;  // all four sites
+  const std::string json = CadStudyJson(r, "screw.step", CadStudyOptions{});
+  size_t objects = 0;
+  for (size_t at = json.find("\"deflection\": "); at != std::string::npos;
+       at = json.find("\"deflection\": ", at + 1))
+    ++objects;
+  EXPECT_EQ(objects, r.rows.size());
+}
+
+// A deflection that is no positive fraction is refused with one line naming the file.
+TEST(CadMeshStudy, BadDeflectionIsOneLine) {
+  std::string error;
+  EXPECT_FALSE(MeshCadFile(Part("screw.step"), CadMeshOptions{.deflections = {-1.0}}, &error));
+  EXPECT_NE(error.find("screw.step"), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
 }
 
 }  // namespace

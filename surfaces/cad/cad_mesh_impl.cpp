@@ -23,6 +23,7 @@
 #include <gp_Trsf.hxx>
 #include <gp_Vec.hxx>
 
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -133,8 +134,11 @@ bool MeshShape(const TopoDS_Shape& shape, double modelSize, const CadMeshOptions
     CadMeshData data;
     data.deflection = d;
     data.absoluteDeflection = d * modelSize;
+    const auto start = std::chrono::steady_clock::now();
     BRepMesh_IncrementalMesh mesher(shape, data.absoluteDeflection, /*isRelative=*/false,
                                     options.angularDeflection, /*isInParallel=*/false);
+    data.meshSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     int index = 0;
     for (TopExp_Explorer x(shape, TopAbs_FACE); x.More(); x.Next(), ++index) {
       CadFaceMesh face;
