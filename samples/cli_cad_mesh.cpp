@@ -3,16 +3,22 @@
 
 #include "surfaces/cad_mesh.h"
 
+#include <cstdio>
+
 namespace patchlight {
+
+std::string CheckDeflection(const std::string& flag, double deflection) {
+  if (deflection > 0.0 && deflection < 1.0) return "";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", deflection);
+  return flag + ": expected a fraction of the model's size in (0, 1), got " + buffer;
+}
 
 bool AttachOcctMeshes(const SceneFile& file,
                       const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
                       double deflection, RenderOptions* options, std::string* error) {
-  if (!(deflection > 0.0 && deflection < 1.0)) {
-    *error = "--deflection: expected a fraction of the model's size in (0, 1), got " +
-             std::to_string(deflection);
-    return false;
-  }
+  *error = CheckDeflection("--deflection", deflection);
+  if (!error->empty()) return false;
   options->externalMeshes.assign(file.objects.size(), nullptr);
   for (size_t o = 0; o < file.objects.size() && o < surfaces.size(); ++o) {
     const std::string& path = file.objects[o].model;

@@ -14,6 +14,10 @@ namespace patchlight {
 /// The --normals value that selects OpenCASCADE's mesh.
 inline constexpr const char* kOcctNormals = "occt";
 
+/// Empty if `deflection` is a fraction of the model's size in (0, 1), else the message,
+/// starting with `flag`.
+std::string CheckDeflection(const std::string& flag, double deflection);
+
 /// Meshes every object of `file` with OpenCASCADE at `deflection` (relative to its model's
 /// diagonal) and sets options->externalMeshes; `surfaces` are the objects' loaded surfaces,
 /// whose patches the meshes must match. False and one line if an object is not a CAD file or

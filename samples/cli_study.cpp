@@ -5,6 +5,7 @@
 // temporary file beside the target and renamed into place, so a failure never leaves a partial
 // file or replaces a good one.
 #include "samples/cli.h"
+#include "samples/cli_cad_mesh.h"
 #include "samples/cli_model.h"
 
 #include "surfaces/cad_mesh_study.h"
@@ -146,9 +147,7 @@ int RunCadStudy(const StudyArgs& args) {
         "--refine, --methods and --jitter study patchlight's own grid meshes: give --levels to "
         "study those on a CAD file (without it, study compares OpenCASCADE's mesh)");
   for (double d : args.deflections)
-    if (!(d > 0.0 && d < 1.0))
-      return Fail("--deflections: expected fractions of the model's size in (0, 1), got " +
-                  std::to_string(d));
+    if (std::string why = CheckDeflection("--deflections", d); !why.empty()) return Fail(why);
   if (args.deflections.empty()) return Fail("--deflections: expected at least one value");
   if (args.samplesPerTriangle < 0)
     return Fail("--samples: expected a count >= 0, got " + std::to_string(args.samplesPerTriangle));
