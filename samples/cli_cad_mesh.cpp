@@ -14,12 +14,12 @@ std::string CheckDeflection(const std::string& flag, double deflection) {
   return flag + ": expected a fraction of the model's size in (0, 1), got " + buffer;
 }
 
-bool AttachOcctMeshes(const SceneFile& file,
-                      const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
-                      double deflection, RenderOptions* options, std::string* error) {
+bool OcctMeshes(const SceneFile& file, const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
+                double deflection, std::vector<std::shared_ptr<const MeshNormalSource>>* out,
+                std::string* error) {
   *error = CheckDeflection("--deflection", deflection);
   if (!error->empty()) return false;
-  options->externalMeshes.assign(file.objects.size(), nullptr);
+  out->assign(file.objects.size(), nullptr);
   for (size_t o = 0; o < file.objects.size() && o < surfaces.size(); ++o) {
     const std::string& path = file.objects[o].model;
     if (!IsCadFileName(path)) {
@@ -40,8 +40,7 @@ bool AttachOcctMeshes(const SceneFile& file,
     std::optional<std::vector<CadMeshData>> meshes =
         MeshCadFile(path, CadMeshOptions{.deflections = {deflection}}, error);
     if (!meshes) return false;
-    options->externalMeshes[o] =
-        std::make_shared<const CadMeshNormals>(*model, std::move(meshes->front()));
+    (*out)[o] = std::make_shared<const CadMeshNormals>(*model, std::move(meshes->front()));
   }
   return true;
 }

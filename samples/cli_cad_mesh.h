@@ -19,11 +19,11 @@ inline constexpr const char* kOcctNormals = "occt";
 std::string CheckDeflection(const std::string& flag, double deflection);
 
 /// Meshes every object of `file` with OpenCASCADE at `deflection` (relative to its model's
-/// diagonal) and sets options->externalMeshes; `surfaces` are the objects' loaded surfaces,
-/// whose patches the meshes must match. False and one line if an object is not a CAD file or
-/// its mesh fails.
-bool AttachOcctMeshes(const SceneFile& file,
-                      const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
-                      double deflection, RenderOptions* options, std::string* error);
+/// diagonal) into *out (per object, for RenderOptions::externalMeshes); `surfaces` are the
+/// objects' loaded surfaces, whose patches the meshes must match. False and one line if an
+/// object is not a CAD file or its mesh fails.
+bool OcctMeshes(const SceneFile& file, const std::vector<std::shared_ptr<const PatchSet>>& surfaces,
+                double deflection, std::vector<std::shared_ptr<const MeshNormalSource>>* out,
+                std::string* error);
 
 }  // namespace patchlight
