@@ -7,6 +7,7 @@
 // relative to that camera.
 #include "samples/cli.h"
 #include "samples/cli_cad_colors.h"
+#include "samples/cli_cad_mesh.h"
 #include "samples/cli_frames.h"
 #include "samples/cli_model.h"
 #include "samples/cli_shorthands.h"
@@ -61,6 +62,7 @@ struct RenderArgs {
   std::optional<uint32_t> seed;
   std::optional<int> threads;
   std::string normals;
+  double deflection = 1e-3;  // --normals occt: OpenCASCADE's linear deflection, of the size
   std::optional<int> level;
   std::optional<double> maxError;
   bool logScale = false;
@@ -84,7 +86,8 @@ bool ParseOptionFlags(const RenderArgs& args, RenderSettings* s, std::string* er
   if (args.exactHits) s->exactHits = true;
   s->seed = args.seed;
   s->threads = args.threads;
-  if (!args.normals.empty()) s->meshNormals = ParseNormalMethod(args.normals);
+  if (!args.normals.empty() && args.normals != kOcctNormals)
+    s->meshNormals = ParseNormalMethod(args.normals);
   s->meshLevel = args.level;
   s->maxErrorDegrees = args.maxError;
   if (args.logScale) s->errorLogScale = true;
@@ -263,9 +266,8 @@ void PrintSummary(const std::string& output, const RenderOptions& options, const
                output.c_str(), options.width, options.height, stats.samplesPerPixel, stats.patches,
                static_cast<long long>(stats.micropolygons), stats.totalSeconds, writeSeconds);
   if (options.mode == RenderMode::Error)
-    std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s, level %d)\n",
-                 stats.maxErrorDegrees, std::string(NormalMethodName(options.meshNormals)).c_str(),
-                 options.meshLevel);
+    std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s)\n",
+                 stats.maxErrorDegrees, ErrorCaption(options)[1].c_str());
 }
 
 // What every frame of one run shares.
@@ -276,6 +278,7 @@ struct FrameInputs {
   std::span<const std::shared_ptr<const PatchSet>> surfaces;
   const std::vector<std::string>& inputs;  // files the image must not overwrite
   const SceneFile& scene;  // `file` split by CAD colour, one object per surface: what is resolved
+  const std::vector<std::shared_ptr<const MeshNormalSource>>& externalMeshes;  // --normals occt
 };
 
 // One frame, resolved and checked: what it renders and how it is written.
@@ -293,6 +296,7 @@ bool PrepareFrame(const FrameInputs& in, const FrameJob& job, PreparedFrame* fra
   frame->render =
       ResolveFrame(in.scene, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
   if (!frame->render || !CheckLookAt(frame->render->scene.camera, in.args.up, error)) return false;
+  frame->render->options.externalMeshes = in.externalMeshes;
   for (const std::string& input : in.inputs)
     if (SamePath(job.output, input)) {
       *error = job.output + ": refusing to write the image over an input file";
@@ -345,12 +349,23 @@ int RunRender(const RenderArgs& args) {
   std::vector<LoadedModel> models;
   std::vector<std::string> inputs{input};
   if (!LoadSurfaces(*file, args.model.scheme, &models, &inputs, &error)) return Fail(error);
-  const CadColoredScene colored = ApplyCadColors(settings, *file, models);
+  // --normals occt: OpenCASCADE's mesh of each CAD object, built once for every frame. Its
+  // normals are looked up by the faces of the whole file, so objects are not split by colour.
+  const bool occt = args.normals == kOcctNormals;
+  CadColoredScene colored{.file = *file, .surfaces = {}};
+  if (occt)
+    for (const LoadedModel& model : models) colored.surfaces.push_back(model.surface);
+  else
+    colored = ApplyCadColors(settings, *file, models);
+  std::vector<std::shared_ptr<const MeshNormalSource>> occtMeshes;
+  if (occt && !OcctMeshes(colored.file, colored.surfaces, args.deflection, &occtMeshes, &error))
+    return Fail(error);
 
   // 3. Each frame's output ('#' runs are the frame number only with --frames). A driver that
   // shares the frames among processes splits `jobs`: each job is PrepareFrame'd and rendered
   // on its own.
-  const FrameInputs frameInputs{args, *file, *commandLine, colored.surfaces, inputs, colored.file};
+  const FrameInputs frameInputs{args,   *file,        *commandLine, colored.surfaces,
+                                inputs, colored.file, occtMeshes};
   const std::string output = settings.output.value_or(DefaultOutput(input));
   std::vector<FrameJob> jobs{{0, output}};
   if (!args.frames.empty() && !FrameJobs(frames, output, &jobs, &error)) return Fail(error);
@@ -444,11 +459,19 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   // The mesh modes (facet, gouraud, phong-mesh, error) and the error heat map.
   std::vector<std::string> methods;
   for (NormalMethod m : AllNormalMethods()) methods.emplace_back(NormalMethodName(m));
+  const std::string methodNames =
+      JoinNames(std::vector<std::string_view>(methods.begin(), methods.end()));
+  methods.emplace_back(kOcctNormals);
   cmd->add_option("--normals", args->normals,
                   "Mesh-derived normals of the mesh modes (facet, gouraud, phong-mesh, error): " +
-                      JoinNames(std::vector<std::string_view>(methods.begin(), methods.end())) +
-                      " (default area)")
+                      methodNames +
+                      " (default area); or occt, CAD files only (not gouraud): OpenCASCADE's own "
+                      "mesh at --deflection with the normals its viewer shades with")
       ->check(CLI::IsMember(methods));
+  cmd->add_option("--deflection", args->deflection,
+                  "--normals occt: OpenCASCADE's linear deflection, a fraction of the model's "
+                  "bounding-box diagonal (angular deflection 0.5 rad)")
+      ->capture_default_str();
   cmd->add_option("--level", args->level,
                   "Cells per patch edge of the mesh modes' normal mesh (default 8)")
       ->check(CLI::Range(1, kMaxRenderMeshLevel));
