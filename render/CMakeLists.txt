@@ -23,6 +23,10 @@ target_sources(render PRIVATE
 target_sources(render PRIVATE
   post/error_map.cpp
 )
+# Regions of a frame: parsing, cropping and assembly (render --region, patchlight merge).
+target_sources(render PRIVATE
+  image_region.cpp
+)
 # AOVs: per-pixel depth, normal, position, (u,v), patch and error channels for EXR.
 target_sources(render PRIVATE
   aov.cpp

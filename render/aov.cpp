@@ -193,7 +193,7 @@ void WriteTileAovs(const TileSamples& samples, std::span<const DicedPatch* const
       }
       if (best == SIZE_MAX) {
         // A tile pixel is written by this tile only; reset it (the image may be reused).
-        float* out = &image->aov[(size_t(py) * image->width + px) * nch];
+        float* out = &image->aov[image->FrameIndex(px, py) * nch];
         for (size_t i = 0; i < setup.aovs.size(); ++i)
           WriteNoHit(setup.aovs[i], out + setup.offset[i]);
         continue;
@@ -236,7 +236,7 @@ void WriteTileAovs(const TileSamples& samples, std::span<const DicedPatch* const
       const uint32_t k = sc.sample[uint32_t(sc.picks[b + i])];
       int px = 0, py = 0;
       pixelOf(k, &px, &py);
-      float* out = &image->aov[(size_t(py) * image->width + px) * nch];
+      float* out = &image->aov[image->FrameIndex(px, py) * nch];
       const SurfaceSample& s = sc.eval[i];
       const glm::dvec3 P = glm::dvec3(obj.worldFromObject * glm::dvec4(s.P, 1.0));
       // Exact normal to world by the inverse transpose, N_world ∝ (M⁻¹)ᵀ·N; the model's

@@ -248,7 +248,7 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
 
   for (int py = y0; py < y1; ++py) {
     for (int px = x0; px < x1; ++px) {
-      float* out = image->Pixel(px, py);
+      float* out = &image->rgba[image->FrameIndex(px, py) * 4];
       if (!sc.filtered[size_t(py - y0) * outW + (px - x0)]) {
         out[0] = out[1] = out[2] = out[3] = 0.0f;
       } else if (separable) {

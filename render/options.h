@@ -70,6 +70,15 @@ enum class ShadeFrequency {
 /// holds, and the rule that picks one representative sample per pixel).
 enum class Aov { Z, N, P, UV, Patch, Error };
 
+/// Pixels x ∈ [x0, x1), y ∈ [y0, y1) of the frame (pbrt-v4's pixel bounds: max exclusive, so
+/// regions that share an edge value abut with neither gap nor overlap).
+struct PixelRegion {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int Width() const { return x1 - x0; }
+  int Height() const { return y1 - y0; }
+  bool operator==(const PixelRegion&) const = default;
+};
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Phong;
   int width = 1920;  ///< 1..kMaxImageSide (render/limits.h), as is height
@@ -99,6 +108,11 @@ struct RenderOptions {
   std::function<void(int done, int total)> progress{};
   /// AOVs to compute (Image::aovChannels), in this order; empty: none.
   std::vector<Aov> aovs{};
+  /// Render only these pixels of the width × height frame (non-empty, inside it); the image
+  /// returned is the region, with its offset and the frame's size (Image::x, fullWidth). Its
+  /// pixels equal the frame's, bit for bit: camera, dicing, culling, tiles and filter margins
+  /// are the whole frame's. Unset: the whole frame.
+  std::optional<PixelRegion> region{};
 };
 
 }  // namespace patchlight

@@ -74,6 +74,14 @@ bool Validate(const Scene& scene, const RenderOptions& o, std::string* error) {
     return fail("filter width: expected 0 (the filter's own) or a positive number of pixels");
   if (!(o.maxErrorDegrees >= 0.0) || !std::isfinite(o.maxErrorDegrees))
     return fail("max error: expected 0 (the largest visible) or a positive number of degrees");
+  if (o.region) {
+    const PixelRegion& r = *o.region;
+    if (r.x0 < 0 || r.y0 < 0 || r.x1 > o.width || r.y1 > o.height || r.x1 <= r.x0 || r.y1 <= r.y0)
+      return fail("region " + std::to_string(r.x0) + "," + std::to_string(r.y0) + "," +
+                  std::to_string(r.x1) + "," + std::to_string(r.y1) +
+                  ": expected X0,Y0,X1,Y1 with 0 <= X0 < X1 <= " + std::to_string(o.width) +
+                  " and 0 <= Y0 < Y1 <= " + std::to_string(o.height));
+  }
   if (scene.materials.empty()) return fail("scene has no materials");
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& obj = scene.objects[i];
@@ -256,26 +264,69 @@ struct ValueRange {
   float max = -std::numeric_limits<float>::infinity();
 };
 
-// Rasterize, shade and filter every tile in parallel into `image` (allocated here, AOVs too).
+// The pixels a render writes: options.region, or the whole frame.
+PixelRegion OutputRegion(const RenderOptions& options) {
+  return options.region.value_or(PixelRegion{0, 0, options.width, options.height});
+}
+
+// Whether the pixels depend on a value range over the whole frame's visible samples (Depth
+// normalizes to it; Error's colour scale tops at it unless --max-error fixes the scale): then
+// a region still rasterizes and shades every tile of the frame for that range, and filters
+// only its own.
+bool NeedsFrameRange(const RenderOptions& options) {
+  return options.mode == RenderMode::Depth ||
+         (options.mode == RenderMode::Error && options.maxErrorDegrees == 0.0);
+}
+
+// The tiles of the frame's grid the pass computes: those meeting the output region, or every
+// tile when the pixels need the whole frame's range (NeedsFrameRange). The grid itself is the
+// frame's whatever the region, so each pixel sees the same samples and patches.
+std::vector<int> TilesToRender(const RenderOptions& options, const TileBins& tiles) {
+  const PixelRegion out = OutputRegion(options);
+  const bool all = NeedsFrameRange(options);
+  std::vector<int> list;
+  for (int ty = 0; ty < tiles.tilesY; ++ty)
+    for (int tx = 0; tx < tiles.tilesX; ++tx) {
+      const int x0 = tx * tiles.tileSize, y0 = ty * tiles.tileSize;
+      const bool meets = x0 < out.x1 && x0 + tiles.tileSize > out.x0 && y0 < out.y1 &&
+                         y0 + tiles.tileSize > out.y0;
+      if (meets || all) list.push_back(ty * tiles.tilesX + tx);
+    }
+  return list;
+}
+
+// Rasterize, shade and filter every tile in parallel into `image` (allocated here, AOVs too):
+// the tiles TilesToRender lists, each filtering only its pixels inside the output region.
 ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setup& s,
                     const DicedScene& diced, const TileBins& tiles, tbb::task_arena& arena,
                     Image* imageOut, RenderStats* stats) {
   const int width = options.width, height = options.height, margin = s.margin;
-  const int tileSize = tiles.tileSize, tilesX = tiles.tilesX, tilesY = tiles.tilesY;
+  const int tileSize = tiles.tileSize, tilesX = tiles.tilesX;
+  const PixelRegion out = OutputRegion(options);
   Image& image = *imageOut;
-  image.width = width;
-  image.height = height;
-  image.rgba.reserve(size_t(width) * height * 4);
+  image.width = out.Width();
+  image.height = out.Height();
+  if (options.region) {
+    image.x = out.x0;
+    image.y = out.y0;
+    image.fullWidth = width;
+    image.fullHeight = height;
+  }
+  const size_t pixels = size_t(image.width) * image.height;
+  image.rgba.reserve(pixels * 4);
   AdviseHugePages(image.rgba.data(), image.rgba.capacity() * sizeof(float));
-  image.rgba.assign(size_t(width) * height * 4, 0.0f);
+  image.rgba.assign(pixels * 4, 0.0f);
   const AovSetup aovSetup = MakeAovSetup(scene, options, s.shading, &image);
+  const std::vector<int> tileList = TilesToRender(options, tiles);
+  const int tileCount = int(tileList.size());
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
   std::atomic<int> tilesDone{0};
   const Clock::time_point tTiles = Clock::now();
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const auto& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const auto& range) {
       TileWorkspace& ws = workspaces.local();
-      for (int t = range.begin(); t != range.end(); ++t) {
+      for (int i = range.begin(); i != range.end(); ++i) {
+        const int t = tileList[size_t(i)];
         const int tx = t % tilesX, ty = t / tilesX;
         const int x0 = tx * tileSize, y0 = ty * tileSize;
         const int x1 = std::min(width, x0 + tileSize), y1 = std::min(height, y0 + tileSize);
@@ -290,9 +341,14 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         // No patch reaches this tile: its pixels stay background (0), unless AOVs need their
         // no-hit values written.
         if (bin.empty() && options.aovs.empty()) {
-          if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
+          if (options.progress) options.progress(++tilesDone, tileCount);
           continue;
         }
+        // The tile's pixels inside the output region (empty for a tile computed only for the
+        // frame's range).
+        const int ox0 = std::max(x0, out.x0), oy0 = std::max(y0, out.y0);
+        const int ox1 = std::min(x1, out.x1), oy1 = std::min(y1, out.y1);
+        const bool owns = ox0 < ox1 && oy0 < oy1;
         const Clock::time_point a = Clock::now();
         ws.samples.Reset(region, options.seed, options.mode == RenderMode::Wireframe);
         ws.samples.occlusionCulling = s.dice.cull;
@@ -305,14 +361,16 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         ws.shaded += ShadeSamples(ws.samples, ws.patches, s.shading, ws.scratch, ws.colour, x0, y0,
                                   x1, y1, &ws.minDepth, &ws.maxDepth);
         // AOVs (render/aov.h): one representative sample per pixel; counted as shading.
-        WriteTileAovs(ws.samples, ws.patches, aovSetup, ws.aov, x0, y0, x1, y1, &image);
+        if (owns)
+          WriteTileAovs(ws.samples, ws.patches, aovSetup, ws.aov, ox0, oy0, ox1, oy1, &image);
         const Clock::time_point c = Clock::now();
-        ResolvePixels(ws.samples, ws.colour, s.filter, x0, y0, x1, y1, ws.film, &image);
+        if (owns)
+          ResolvePixels(ws.samples, ws.colour, s.filter, ox0, oy0, ox1, oy1, ws.film, &image);
         const Clock::time_point d = Clock::now();
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
-        if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
+        if (options.progress) options.progress(++tilesDone, tileCount);
       }
     });
   });
@@ -377,7 +435,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options, std::strin
 
   result.camera = setup.cameraDesc;
   result.lights = std::move(setup.lights);
-  stats.samples = int64_t(options.width) * options.height * setup.strata * setup.strata;
+  stats.samples = int64_t(result.image.width) * result.image.height * setup.strata * setup.strata;
   stats.totalSeconds = Seconds(tStart, Clock::now());
   return result;
 }

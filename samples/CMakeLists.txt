@@ -7,6 +7,8 @@ target_sources(patchlight PRIVATE
   cli_eval.cpp
   cli_info.cpp
   cli_model.cpp
+  cli_region.cpp
+  cli_merge.cpp
   progress_bar.cpp
 )
 # patchlight study: normal-accuracy studies.

@@ -19,6 +19,7 @@ CommandRunner AddRenderCommand(CLI::App& app);
 CommandRunner AddEvalCommand(CLI::App& app);
 CommandRunner AddInfoCommand(CLI::App& app);
 CommandRunner AddStudyCommand(CLI::App& app);
+CommandRunner AddMergeCommand(CLI::App& app);
 
 /// Prints "patchlight: <message>" on stderr and returns 1.
 int Fail(const std::string& message);

@@ -7,6 +7,7 @@
 // relative to that camera.
 #include "samples/cli.h"
 #include "samples/cli_model.h"
+#include "samples/cli_region.h"
 #include "samples/cli_shorthands.h"
 #include "samples/progress_bar.h"
 
@@ -63,6 +64,7 @@ struct RenderArgs {
   bool quiet = false;
   std::string aovs;
   std::optional<int> bits;
+  std::string region;
 };
 
 // The flags of RenderOptions' fields.
@@ -278,7 +280,9 @@ int RunRender(const RenderArgs& args) {
   std::vector<std::shared_ptr<const PatchSet>> surfaces;
   std::vector<std::string> inputs{input};
   if (!LoadSurfaces(*file, args.model.scheme, &surfaces, &inputs, &error)) return Fail(error);
-  const ResolvedRender render = Resolve(settings, file->materials, file->objects, surfaces);
+  ResolvedRender render = Resolve(settings, file->materials, file->objects, surfaces);
+  if (!args.region.empty() && !ParseRegion(args.region, &render.options.region.emplace(), &error))
+    return Fail("--region: " + error);
   if (!CheckLookAt(render.scene.camera, args.up, &error)) return Fail(error);
 
   // 3. Where the image goes: never over one of the inputs, and in a format that holds it.
@@ -295,7 +299,7 @@ int RunRender(const RenderArgs& args) {
   if (!result) return Fail(error);
   // The error mode's pixels are angles: the heat map and its colour bar are drawn after.
   if (render.options.mode == RenderMode::Error &&
-      !ColourErrorRender(render.options, &result, &error))
+      !ColourErrorImage(render.options, &result, &error))
     return Fail(output + ": " + error);
   const RenderStats& stats = result.stats;
   const auto writeStart = std::chrono::steady_clock::now();
@@ -305,6 +309,10 @@ int RunRender(const RenderArgs& args) {
   const double writeSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   if (!args.quiet) PrintSummary(output, render.options, stats, writeSeconds);
+  if (!args.quiet && render.options.region)
+    std::fprintf(stderr, "patchlight: region %s of the %dx%d frame\n",
+                 FormatRegion(*render.options.region).c_str(), render.options.width,
+                 render.options.height);
   return 0;
 }
 
@@ -398,6 +406,14 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--bits", args->bits,
                   "Bits per channel of .png and .tif: 8 or 16 (default 8; .exr is float)")
       ->check(CLI::IsMember(std::vector<int>{8, 16}));
+  cmd->add_option("--region", args->region,
+                  "Render only the pixels x in [X0,X1), y in [Y0,Y1) of the frame: X0,Y0,X1,Y1 "
+                  "(pbrt-v4's pixel bounds). The pixels equal the whole render's bit for bit; "
+                  "EXR and TIFF store the region inside the frame's display window, PNG the "
+                  "cropped pixels with the offset (oFFs) and frame size (text); assemble with "
+                  "'patchlight merge' or, for EXR, oiiotool --paste (docs/outputs.md). Depth "
+                  "mode, and error mode without --max-error, still compute every tile for the "
+                  "frame's value range");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +

@@ -3,6 +3,7 @@
 //   patchlight render [MODEL|SCENE.json] [-o FILE] ...   an image
 //   patchlight eval MODEL [--uv FILE]                   points, derivatives and normals as CSV
 //   patchlight info MODEL                               what a model holds
+//   patchlight merge -o OUT IN...                       region images into their frame
 #include "samples/cli.h"
 
 #include <cstdio>
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   add(AddEvalCommand);
   add(AddInfoCommand);
   add(AddStudyCommand);
+  add(AddMergeCommand);
 
   try {
     app.parse(argc, argv);

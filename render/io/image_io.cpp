@@ -2,6 +2,7 @@
 // reading images, through the OpenImageIO module (render/io/oiio_module.h).
 #include "render/io/image_io.h"
 
+#include "render/io/image_encode.h"
 #include "render/io/oiio_module.h"
 #include "render/io/png_writer.h"
 #include "render/sample_shading.h"
@@ -13,6 +14,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <system_error>
 
 namespace patchlight {
@@ -187,6 +189,67 @@ bool ReadImage(const std::string& path, Image* image, std::string* error,
                std::string* description) {
   const OiioModule* module = ModuleToRead(path, error);
   return module && module->Read(path, image, error, description);
+}
+
+namespace {
+
+// sRGB decoding (IEC 61966-2-1), the inverse of detail::SrgbEncode: e/12.92 for e ≤ 0.04045,
+// else ((e + 0.055)/1.055)^2.4, in double.
+double SrgbDecode(double e) {
+  return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+}
+
+// Stored 8- or 16-bit values (k/max, unassociated sRGB colour, linear alpha) to the linear
+// premultiplied pixels WriteImage takes, in place; then the check that encoding them again
+// gives every stored code back. Each decoded colour is the centre of its code's interval, far
+// from the rounding edges, so the check holds for any file patchlight wrote; it is there so
+// that a merge can never change a pixel silently.
+template <typename T>
+bool DecodeStored(const std::string& path, Image* image, std::string* error) {
+  constexpr double kMax = double(std::numeric_limits<T>::max());
+  const size_t pixels = size_t(image->width) * image->height;
+  std::vector<T> codes(pixels * 4), again(pixels * 4);
+  for (size_t i = 0; i < codes.size(); ++i)
+    codes[i] = T(std::lround(std::clamp(double(image->rgba[i]), 0.0, 1.0) * kMax));
+  for (size_t p = 0; p < pixels; ++p) {
+    const T* c = &codes[p * 4];
+    float* out = &image->rgba[p * 4];
+    // Coverage below half a code stores alpha 0 but keeps its colour (un-premultiplied by the
+    // tiny coverage): a quarter code of alpha, which rounds to 0 again, carries it back.
+    const bool hiddenColour = c[3] == 0 && (c[0] | c[1] | c[2]) != 0;
+    const float alpha = float((hiddenColour ? 0.25 : double(c[3])) / kMax);
+    for (int k = 0; k < 3; ++k) out[k] = float(SrgbDecode(c[k] / kMax)) * alpha;
+    out[3] = alpha;
+  }
+  const detail::Srgb8Table table;
+  detail::EncodePixels(image->rgba.data(), pixels, table, again.data());
+  for (size_t i = 0; i < codes.size(); ++i) {
+    if (codes[i] == again[i]) continue;
+    const size_t p = i / 4;
+    if (error)
+      *error = path + ": pixel (" + std::to_string(image->x + int(p % size_t(image->width))) +
+               ", " + std::to_string(image->y + int(p / size_t(image->width))) +
+               ") does not survive decoding and encoding again (channel " + std::to_string(i % 4) +
+               ")";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ReadRenderedImage(const std::string& path, Image* image, ImageFileInfo* info,
+                       std::string* error) {
+  const OiioModule* module = ModuleToRead(path, error);
+  if (!module || !module->ReadStored(path, image, info, error)) return false;
+  if (image->x < 0 || image->y < 0 || image->x + image->width > image->FrameWidth() ||
+      image->y + image->height > image->FrameHeight()) {
+    if (error) *error = path + ": its pixels (data window) lie outside its frame (display window)";
+    return false;
+  }
+  if (info->bits == 8) return DecodeStored<uint8_t>(path, image, error);
+  if (info->bits == 16) return DecodeStored<uint16_t>(path, image, error);
+  return true;
 }
 
 bool ReadImageChannels(const std::string& path, std::span<const std::string> names, int* width,

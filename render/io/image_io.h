@@ -19,6 +19,13 @@
 // its own tags (Software, ImageDescription, ...): OpenImageIO's TIFF writer drops other names, so
 // the settings reach a TIFF through ImageDescription only.
 //
+// Regions (Image::IsRegion, render --region; docs/outputs.md): EXR stores the region as its
+// data window and the frame as its display window, so OpenImageIO and oiiotool place it; TIFF
+// the same through OpenImageIO (XPosition/YPosition and the PixarImageFullWidth/Length tags);
+// PNG, which has no display window, holds the cropped pixels with the offset in an oFFs chunk
+// and the frame's size as the texts kPngFullWidthKey and kPngFullHeightKey. Every read below
+// gives the offset and frame back in Image::x, y, fullWidth, fullHeight.
+//
 // Memory: the image is converted and written in strips of scanlines (kWriteStripRows; PNG:
 // kPngStripRows, a few strips per thread at a time), so writing needs a few MB beyond the
 // image itself, whatever its size.
@@ -62,6 +69,10 @@ struct ImageWriteOptions {
   int threads = 0;  ///< PNG: threads compressing strips (0: all cores), like RenderOptions'
 };
 
+/// The text keywords of a region PNG's frame size (decimal pixels).
+inline constexpr const char* kPngFullWidthKey = "patchlight:fullWidth";
+inline constexpr const char* kPngFullHeightKey = "patchlight:fullHeight";
+
 /// Rows converted and written per write_scanlines call (a 3840-wide 16-bit RGBA strip of 64
 /// rows is 2 MB).
 inline constexpr int kWriteStripRows = 64;
@@ -94,9 +105,28 @@ bool CanWriteImageFormat(const std::string& path, std::string* error);
 /// Reads the first 4 channels (missing ones: 0, alpha 1) of any image OpenImageIO reads (through
 /// the module; false with a message naming it when it is missing), as
 /// stored: no colour conversion and no (un)premultiplication (8-bit k reads as k/255). Meant
-/// for tests and comparisons; `description` (may be null) receives ImageDescription.
+/// for tests and comparisons; `description` (may be null) receives ImageDescription. The
+/// region's offset and frame size are read too (Image::x, y, fullWidth, fullHeight).
 bool ReadImage(const std::string& path, Image* image, std::string* error,
                std::string* description = nullptr);
+
+/// What an image file was written as, beside its pixels (ReadRenderedImage).
+struct ImageFileInfo {
+  std::string format;  ///< "png", "tiff" or "openexr" (as WriteImage names them)
+  int bits = 32;       ///< bits per channel: 8 or 16 (PNG, TIFF), 32 (EXR float)
+  /// Software, ImageDescription, and the "patchlight:" attributes, typed where the file keeps
+  /// types (EXR), in the file's order.
+  ImageMetadata metadata;
+};
+
+/// Reads an image WriteImage wrote back into the Image it was given: linear premultiplied RGBA
+/// (8- and 16-bit files decoded from their sRGB codes, and checked to encode back to the very
+/// same codes, so that writing the result again gives the same pixels bit for bit), the AOV
+/// channels of an EXR (any channels after R, G, B, A), the region's offset and frame. False
+/// with a one-line error naming the path for other layouts (not R, G, B, A first; not 8-bit,
+/// 16-bit or float; a data window outside the display window).
+bool ReadRenderedImage(const std::string& path, Image* image, ImageFileInfo* info,
+                       std::string* error);
 
 /// Reads the named channels of an image file, interleaved per pixel in the order of `names`
 /// (rows top to bottom). False with a message naming the path and the first missing channel.

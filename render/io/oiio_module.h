@@ -35,7 +35,7 @@
 namespace patchlight {
 
 /// Bumped whenever OiioModule or the types it passes change.
-inline constexpr int kOiioModuleVersion = 1;
+inline constexpr int kOiioModuleVersion = 2;
 /// The module's file name.
 inline constexpr const char* kOiioModuleFile = "patchlight_oiio.so";
 /// Its one exported symbol: extern "C" OiioModule* patchlight_oiio_module(int* version).
@@ -64,6 +64,11 @@ class OiioModule {
   virtual bool ReadAttributes(const std::string& path,
                               std::vector<std::pair<std::string, std::string>>* attributes,
                               std::string* error) const = 0;
+  /// ReadRenderedImage's read (image_io.h) before decoding: every channel as stored (8- and
+  /// 16-bit codes k as k/255 or k/65535, unassociated; R, G, B, A in image->rgba, the rest in
+  /// image->aov under their names), the offset and frame, and *info.
+  virtual bool ReadStored(const std::string& path, Image* image, ImageFileInfo* info,
+                          std::string* error) const = 0;
   /// The width and height in pixels `text` takes at `size` px in `font` (e.g. "DejaVuSans").
   /// False if the font cannot be loaded.
   virtual bool TextSize(const std::string& text, int size, const std::string& font, int* width,

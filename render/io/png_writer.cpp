@@ -61,7 +61,8 @@ void PutText(Bytes& out, const std::string& key, const std::string& text) {
 
 // The header chunks up to the first IDAT: IHDR, the sRGB colour space (gAMA 1/2.2, sRGB intent
 // 3, cHRM with the sRGB primaries and D65, as OpenImageIO writes them) and the text chunks.
-Bytes Header(int width, int height, int bits, const ImageMetadata& metadata) {
+Bytes Header(const Image& image, int bits, const ImageMetadata& metadata) {
+  const int width = image.width, height = image.height;
   Bytes out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   Bytes ihdr;
   PutU32(ihdr, uint32_t(width));
@@ -85,6 +86,18 @@ Bytes Header(int width, int height, int bits, const ImageMetadata& metadata) {
   for (const ImageAttribute& a : metadata.attributes)
     PutText(out, a.name, detail::AttributeText(a));
   PutText(out, "oiio:ColorSpace", "sRGB");
+  if (image.IsRegion()) {
+    // A region of a larger frame: its offset in the standard oFFs chunk (PNG extensions §4.1:
+    // x, y as signed 32-bit, unit 0 = pixels; OpenImageIO reads it as the image's origin),
+    // and the frame's size, which PNG has no chunk for, as text.
+    Bytes offs;
+    PutU32(offs, uint32_t(image.x));
+    PutU32(offs, uint32_t(image.y));
+    offs.push_back(0);
+    PutChunk(out, "oFFs", offs.data(), offs.size());
+    PutText(out, kPngFullWidthKey, std::to_string(image.FrameWidth()));
+    PutText(out, kPngFullHeightKey, std::to_string(image.FrameHeight()));
+  }
   return out;
 }
 
@@ -266,7 +279,7 @@ bool WritePng(const std::string& path, const Image& image, const ImageMetadata& 
     return std::fwrite(b.data(), 1, b.size(), file.get()) == b.size();
   };
 
-  Bytes head = Header(image.width, image.height, bits, metadata);
+  Bytes head = Header(image, bits, metadata);
   // The zlib header (RFC 1950): CMF 0x78 (deflate, 32 KB window), FLG with the level class
   // (0 fastest .. 3 maximum) and the check bits that make CMF·256 + FLG a multiple of 31.
   const int levelClass = level <= 1 ? 0 : level <= 5 ? 1 : level == 6 ? 2 : 3;

@@ -6,6 +6,9 @@
 //   gAMA, sRGB (absolute colorimetric), cHRM   the sRGB colour space
 //   tEXt   "Software", "Description" (ImageDescription), each ImageMetadata attribute under
 //          its own name as text (detail::AttributeText), and "oiio:ColorSpace" = "sRGB"
+//   oFFs, tEXt   only for a region of a larger frame (Image::IsRegion): its offset in pixels
+//          (oFFs, which OpenImageIO reads as the origin) and the frame's size as the texts
+//          kPngFullWidthKey and kPngFullHeightKey (decimal)
 //   IDAT   one per strip of kPngStripRows rows (see below)
 //   IEND
 // Pixels: the same encoding as every 8/16-bit output (render/io/image_encode.h).

@@ -36,6 +36,33 @@ void SetAttribute(OIIO::ImageSpec& spec, const ImageAttribute& a, bool typed) {
       a.value);
 }
 
+// A region (Image::IsRegion) as the data window inside the frame's display window; both
+// formats that go through here store the two (EXR natively, TIFF as XPosition/YPosition and
+// Pixar's full-size tags).
+void SetWindows(OIIO::ImageSpec& spec, const Image& image) {
+  spec.x = image.x;
+  spec.y = image.y;
+  spec.full_x = 0;
+  spec.full_y = 0;
+  spec.full_width = image.FrameWidth();
+  spec.full_height = image.FrameHeight();
+}
+
+// The offset and frame of the image `spec` describes, into image->x, y, fullWidth, fullHeight
+// (frame coordinates: relative to the display window's corner). PNG has no display window:
+// the frame's size is in patchlight's text attributes, or else the smallest frame holding the
+// image at its offset.
+void GetWindows(const OIIO::ImageSpec& spec, const std::string& format, Image* image) {
+  image->x = spec.x - spec.full_x;
+  image->y = spec.y - spec.full_y;
+  image->fullWidth = spec.full_width;
+  image->fullHeight = spec.full_height;
+  if (format == "png") {
+    image->fullWidth = spec.get_int_attribute(kPngFullWidthKey, image->x + spec.width);
+    image->fullHeight = spec.get_int_attribute(kPngFullHeightKey, image->y + spec.height);
+  }
+}
+
 bool WriteOiio(const std::string& path, const std::string& format, const Image& image,
                const ImageMetadata& metadata, int bits, std::string* error) {
   const bool isFloat = format == "openexr";
@@ -47,6 +74,7 @@ bool WriteOiio(const std::string& path, const std::string& format, const Image& 
   OIIO::ImageSpec spec(image.width, image.height, nch, pixelType);
   spec.channelnames = {"R", "G", "B", "A"};
   for (const std::string& name : image.aovChannels) spec.channelnames.push_back(name);
+  SetWindows(spec, image);
   spec.alpha_channel = 3;
   for (size_t c = 0; c < naov; ++c)
     if (image.aovChannels[c] == "Z") spec.z_channel = 4 + int(c);
@@ -80,7 +108,7 @@ bool WriteOiio(const std::string& path, const std::string& format, const Image& 
     const size_t first = size_t(y0) * image.width, count = size_t(y1 - y0) * image.width;
     const float* rgba = image.rgba.data() + first * 4;
     if (isFloat && naov == 0) {
-      ok = out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, rgba);
+      ok = out->write_scanlines(image.y + y0, image.y + y1, 0, OIIO::TypeDesc::FLOAT, rgba);
     } else if (isFloat) {
       floatStrip.resize(count * nch);
       const float* aov = image.aov.data() + first * naov;
@@ -88,15 +116,18 @@ bool WriteOiio(const std::string& path, const std::string& format, const Image& 
         std::copy_n(rgba + p * 4, 4, &floatStrip[p * nch]);
         std::copy_n(aov + p * naov, naov, &floatStrip[p * nch + 4]);
       }
-      ok = out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, floatStrip.data());
+      ok = out->write_scanlines(image.y + y0, image.y + y1, 0, OIIO::TypeDesc::FLOAT,
+                                floatStrip.data());
     } else if (bits == 16) {
       shortStrip.resize(count * 4);
       detail::EncodePixels(rgba, count, srgb8, shortStrip.data());
-      ok = out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::UINT16, shortStrip.data());
+      ok = out->write_scanlines(image.y + y0, image.y + y1, 0, OIIO::TypeDesc::UINT16,
+                                shortStrip.data());
     } else {
       byteStrip.resize(count * 4);
       detail::EncodePixels(rgba, count, srgb8, byteStrip.data());
-      ok = out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::UINT8, byteStrip.data());
+      ok = out->write_scanlines(image.y + y0, image.y + y1, 0, OIIO::TypeDesc::UINT8,
+                                byteStrip.data());
     }
   }
   std::string why = ok ? "" : out->geterror();
@@ -124,6 +155,7 @@ bool ReadOiio(const std::string& path, Image* image, std::string* error, std::st
     return false;
   }
   if (description) *description = spec.get_string_attribute("ImageDescription");
+  GetWindows(spec, in->format_name(), image);
   image->width = spec.width;
   image->height = spec.height;
   image->rgba.assign(size_t(spec.width) * spec.height * 4, 0.0f);
@@ -189,6 +221,86 @@ bool ReadAttributesOiio(const std::string& path,
   return true;
 }
 
+// A stored attribute as ImageAttribute: int, float, string and 3-float vectors keep their
+// type (what WriteOiio writes typed), anything else becomes OpenImageIO's text of it.
+ImageAttribute ToAttribute(const OIIO::ParamValue& p) {
+  ImageAttribute a{p.name().string(), std::string()};
+  const OIIO::TypeDesc t = p.type();
+  if (t == OIIO::TypeInt) {
+    a.value = p.get_int();
+  } else if (t == OIIO::TypeFloat) {
+    a.value = p.get_float();
+  } else if (t == OIIO::TypeString) {
+    a.value = p.get_string();
+  } else if (t.basetype == OIIO::TypeDesc::FLOAT && t.aggregate == OIIO::TypeDesc::VEC3 &&
+             !t.is_array()) {
+    const float* v = static_cast<const float*>(p.data());
+    a.value = glm::vec3(v[0], v[1], v[2]);
+  } else {
+    a.value = OIIO::ImageSpec::metadata_val(p);
+  }
+  return a;
+}
+
+bool ReadStoredOiio(const std::string& path, Image* image, ImageFileInfo* info,
+                    std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = path + ": " + m;
+    return false;
+  };
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // as stored: no premultiplication on read
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) return fail("cannot read: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const std::string format = in->format_name();
+  const int nch = spec.nchannels;
+  if (nch < 4 || spec.channelnames[0] != "R" || spec.channelnames[1] != "G" ||
+      spec.channelnames[2] != "B" || spec.channelnames[3] != "A")
+    return fail("expected the channels R, G, B, A first, as patchlight writes them");
+  if (format != "openexr" && nch != 4) return fail("expected 4 channels (R, G, B, A)");
+  const OIIO::TypeDesc stored = spec.format;
+  int bits = 0;
+  if (format == "openexr" && stored == OIIO::TypeDesc::FLOAT && spec.channelformats.empty())
+    bits = 32;
+  else if (format != "openexr" && stored == OIIO::TypeDesc::UINT8)
+    bits = 8;
+  else if (format != "openexr" && stored == OIIO::TypeDesc::UINT16)
+    bits = 16;
+  if (bits == 0)
+    return fail("stored as " + std::string(stored.c_str()) +
+                ", expected what patchlight writes (EXR: 32-bit float; PNG, TIFF: 8 or 16 bits)");
+  if (spec.depth > 1 || spec.z != 0) return fail("a volume image; expected a 2D image");
+  const size_t pixels = size_t(spec.width) * spec.height;
+  std::vector<float> all(pixels * nch);
+  if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, all.data()))
+    return fail("cannot read pixels: " + in->geterror());
+  image->width = spec.width;
+  image->height = spec.height;
+  GetWindows(spec, format, image);
+  const size_t naov = size_t(nch - 4);
+  image->aovChannels.assign(spec.channelnames.begin() + 4, spec.channelnames.end());
+  image->rgba.resize(pixels * 4);
+  image->aov.resize(pixels * naov);
+  for (size_t p = 0; p < pixels; ++p) {
+    std::copy_n(&all[p * nch], 4, &image->rgba[p * 4]);
+    std::copy_n(&all[p * nch + 4], naov, &image->aov[p * naov]);
+  }
+  info->format = format;
+  info->bits = bits;
+  info->metadata = ImageMetadata{};
+  info->metadata.software = spec.get_string_attribute("Software");
+  info->metadata.description = spec.get_string_attribute("ImageDescription");
+  for (const OIIO::ParamValue& p : spec.extra_attribs) {
+    const std::string name = p.name().string();
+    if (name.rfind("patchlight:", 0) != 0 || name == kPngFullWidthKey || name == kPngFullHeightKey)
+      continue;
+    info->metadata.attributes.push_back(ToAttribute(p));
+  }
+  in->close();
+  return true;
+}
+
 OIIO::ImageBufAlgo::TextAlignX ToOiio(TextAlignX a) {
   using A = OIIO::ImageBufAlgo::TextAlignX;
   return a == TextAlignX::Right ? A::Right : a == TextAlignX::Center ? A::Center : A::Left;
@@ -229,6 +341,10 @@ class Module final : public OiioModule {
                       std::vector<std::pair<std::string, std::string>>* attributes,
                       std::string* error) const override {
     return Guard(error, [&] { return ReadAttributesOiio(path, attributes, error); });
+  }
+  bool ReadStored(const std::string& path, Image* image, ImageFileInfo* info,
+                  std::string* error) const override {
+    return Guard(error, [&] { return ReadStoredOiio(path, image, info, error); });
   }
   bool TextSize(const std::string& text, int size, const std::string& font, int* width,
                 int* height) const override {
