@@ -90,6 +90,25 @@ bool Contains(const PixelRegion& r, int fx, int fy) {
 
 }  // namespace
 
+bool RegionFits(const RegionPart& part, const RegionPart& firstPart, std::string* error) {
+  const Image &im = *part.image, &first = *firstPart.image;
+  const int width = first.FrameWidth(), height = first.FrameHeight();
+  std::string why;
+  const PixelRegion r = RegionOf(im);
+  if (im.FrameWidth() != width || im.FrameHeight() != height)
+    why = part.name + ": a region of a " + Size(im.FrameWidth(), im.FrameHeight()) +
+          " frame, but " + firstPart.name + " is of a " + Size(width, height) + " frame";
+  else if (im.aovChannels != first.aovChannels)
+    why = part.name + ": channels " + JoinChannels(im.aovChannels) + ", but " + firstPart.name +
+          " has " + JoinChannels(first.aovChannels);
+  else if (r.x0 < 0 || r.y0 < 0 || r.x1 > width || r.y1 > height || im.width < 1 || im.height < 1)
+    why = part.name + ": region " + FormatRegion(r) + " is not inside its " + Size(width, height) +
+          " frame";
+  if (why.empty()) return true;
+  if (error) *error = why;
+  return false;
+}
+
 bool AssembleRegions(std::span<const RegionPart> parts, Image* frame, std::string* error) {
   auto fail = [&](const std::string& m) {
     *frame = Image{};
@@ -99,19 +118,9 @@ bool AssembleRegions(std::span<const RegionPart> parts, Image* frame, std::strin
   if (parts.empty()) return fail("no images to assemble");
   const Image& first = *parts[0].image;
   const int width = first.FrameWidth(), height = first.FrameHeight();
-  for (const RegionPart& part : parts) {
-    const Image& im = *part.image;
-    if (im.FrameWidth() != width || im.FrameHeight() != height)
-      return fail(part.name + ": a region of a " + Size(im.FrameWidth(), im.FrameHeight()) +
-                  " frame, but " + parts[0].name + " is of a " + Size(width, height) + " frame");
-    if (im.aovChannels != first.aovChannels)
-      return fail(part.name + ": channels " + JoinChannels(im.aovChannels) + ", but " +
-                  parts[0].name + " has " + JoinChannels(first.aovChannels));
-    const PixelRegion r = RegionOf(im);
-    if (r.x0 < 0 || r.y0 < 0 || r.x1 > width || r.y1 > height || im.width < 1 || im.height < 1)
-      return fail(part.name + ": region " + FormatRegion(r) + " is not inside its " +
-                  Size(width, height) + " frame");
-  }
+  std::string why;
+  for (const RegionPart& part : parts)
+    if (!RegionFits(part, parts[0], &why)) return fail(why);
 
   Image out;
   out.width = width;

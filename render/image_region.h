@@ -41,6 +41,10 @@ struct RegionPart {
   const Image* image = nullptr;
 };
 
+/// Whether `part` can join `first` in an assembly: the same frame size and channels, and a
+/// region inside the frame. False with AssembleRegions' one-line message otherwise.
+bool RegionFits(const RegionPart& part, const RegionPart& first, std::string* error);
+
 /// Assembles `parts` into their common frame (*frame: the whole frame, offset 0): see the
 /// principles and the error contract above. *frame is left empty on failure.
 bool AssembleRegions(std::span<const RegionPart> parts, Image* frame, std::string* error);

@@ -29,9 +29,11 @@ struct MergeArgs {
   bool quiet = false;
 };
 
+// "a float EXR", "an 8-bit PNG", "a 16-bit TIFF".
 std::string Describe(const ImageFileInfo& info) {
-  return info.format == "openexr" ? std::string("float EXR")
-                                  : std::to_string(info.bits) + "-bit " + info.format;
+  if (info.format == "openexr") return "a float EXR";
+  return std::string(info.bits == 8 ? "an " : "a ") + std::to_string(info.bits) + "-bit " +
+         (info.format == "png" ? "PNG" : "TIFF");
 }
 
 // The inputs must come from one render: the same format and depth, description and render
@@ -39,7 +41,7 @@ std::string Describe(const ImageFileInfo& info) {
 bool CheckSameRender(const std::string& name, const ImageFileInfo& info,
                      const std::string& firstName, const ImageFileInfo& first, std::string* error) {
   if (info.format != first.format || info.bits != first.bits) {
-    *error = name + ": a " + Describe(info) + ", but " + firstName + " is a " + Describe(first) +
+    *error = name + ": " + Describe(info) + ", but " + firstName + " is " + Describe(first) +
              " (regions of one render share a format)";
     return false;
   }
@@ -86,17 +88,18 @@ int RunMerge(const MergeArgs& args) {
   std::vector<RegionPart> parts;
   for (size_t i = 0; i < args.inputs.size(); ++i) {
     if (!ReadRenderedImage(args.inputs[i], &images[i], &infos[i], &error)) return Fail(error);
-    if (i > 0 && !CheckSameRender(args.inputs[i], infos[i], args.inputs[0], infos[0], &error))
-      return Fail(error);
+    if (i == 0 && !images[0].aovChannels.empty() && !floatOutput)
+      return Fail(args.output + ": " + args.inputs[0] +
+                  " holds AOV channels, which need an .exr output (PNG and TIFF hold only RGBA)");
     parts.push_back({args.inputs[i], &images[i]});
+    // The frame and channels first: they say more than the description that differs with them.
+    if (i > 0 && (!RegionFits(parts[i], parts[0], &error) ||
+                  !CheckSameRender(args.inputs[i], infos[i], args.inputs[0], infos[0], &error)))
+      return Fail(error);
   }
   Image frame;
   if (!AssembleRegions(parts, &frame, &error)) return Fail(error);
   images.clear();  // the inputs' memory, before the output's conversion buffers
-  if (!frame.aovChannels.empty() && !floatOutput)
-    return Fail(args.output +
-                ": the regions hold AOV channels, which need an .exr output "
-                "(PNG and TIFF hold only RGBA)");
 
   ImageWriteOptions writeOptions;
   // The inputs' depth when they have one (8- or 16-bit files merge into the same codes).

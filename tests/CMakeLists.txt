@@ -37,6 +37,7 @@ target_sources(unit_tests PRIVATE
   exact_hits_test.cpp
   image_io_test.cpp
   aov_test.cpp
+  region_test.cpp  # render --region, region files, their assembly
 )
 
 # Golden images.
@@ -97,6 +98,13 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_bad_inputs.py
                    $<TARGET_FILE:patchlight>)
   set_tests_properties(bad_inputs PROPERTIES
+                       ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
+  # Regions through the program: render --region splits merged (patchlight merge, oiiotool)
+  # equal the whole render, PNG byte for byte, EXR in every channel.
+  add_test(NAME cli_region
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_region_test.py
+                   $<TARGET_FILE:patchlight>)
+  set_tests_properties(cli_region PROPERTIES TIMEOUT 300
                        ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
   # Trims through the program: eval's in_domain column and info's trim summary.
   add_test(NAME cli_trim
