@@ -103,12 +103,23 @@ TEST(RegionTest, FrameWideRangesAreTheWholeFrames) {
     std::string error;
     const RenderResult full = Render(scene, o, &error);
     ASSERT_TRUE(full) << error;
-    const PixelRegion r{0, 0, 40, 30};  // a corner: the teapot's nearest and farthest lie out
+    // The spout's tip: some surface, but neither the teapot's nearest nor its farthest point
+    // (the test checks that the region's own range differs, or it would prove nothing).
+    const PixelRegion r{128, 36, 160, 64};
     o.region = r;
     const RenderResult part = Render(scene, o, &error);
     ASSERT_TRUE(part) << error;
     ExpectSameBits(part.image, CropImage(full.image, r), std::string(RenderModeName(mode)));
     EXPECT_EQ(part.stats.maxErrorDegrees, full.stats.maxErrorDegrees);
+    // With the scale fixed (--max-error), the region computes only its own tiles: its largest
+    // error is then its own, smaller than the frame's (so the frame-wide pass above mattered).
+    if (mode == RenderMode::Error) {
+      o.maxErrorDegrees = 90.0;
+      const RenderResult own = Render(scene, o, &error);
+      ASSERT_TRUE(own) << error;
+      EXPECT_GT(own.stats.maxErrorDegrees, 0.0);
+      EXPECT_LT(own.stats.maxErrorDegrees, full.stats.maxErrorDegrees);
+    }
   }
 }
 
