@@ -62,8 +62,9 @@ void ExpectSameBits(const Image& a, const Image& b, const std::string& what) {
   EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0) << what;
   EXPECT_EQ(a.aovChannels, b.aovChannels) << what;
   ASSERT_EQ(a.aov.size(), b.aov.size()) << what;
-  if (!a.aov.empty())
+  if (!a.aov.empty()) {
     EXPECT_EQ(std::memcmp(a.aov.data(), b.aov.data(), a.aov.size() * sizeof(float)), 0) << what;
+  }
 }
 
 // Splits of the 160×120 frame: 2×2, 3×1 (columns), uneven cuts off the tile grid, one pixel
