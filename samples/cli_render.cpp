@@ -10,6 +10,7 @@
 #include "samples/cli_cad_mesh.h"
 #include "samples/cli_frames.h"
 #include "samples/cli_model.h"
+#include "samples/cli_region.h"
 #include "samples/cli_shorthands.h"
 #include "samples/progress_bar.h"
 
@@ -71,6 +72,7 @@ struct RenderArgs {
   std::optional<int> bits;
   std::string frames;  // --frames A-B[:STEP]; empty: frame 0 to the output as named
   bool skipExisting = false;
+  std::string region;  // --region X0,Y0,X1,Y1; empty: the whole frame
 };
 
 // The flags of RenderOptions' fields.
@@ -297,6 +299,11 @@ bool PrepareFrame(const FrameInputs& in, const FrameJob& job, PreparedFrame* fra
       ResolveFrame(in.scene, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
   if (!frame->render || !CheckLookAt(frame->render->scene.camera, in.args.up, error)) return false;
   frame->render->options.externalMeshes = in.externalMeshes;
+  if (!in.args.region.empty() &&
+      !ParseRegion(in.args.region, &frame->render->options.region.emplace(), error)) {
+    *error = "--region: " + *error;
+    return false;
+  }
   for (const std::string& input : in.inputs)
     if (SamePath(job.output, input)) {
       *error = job.output + ": refusing to write the image over an input file";
@@ -317,7 +324,7 @@ int RenderFrame(const FrameInputs& in, const PreparedFrame& frame) {
   if (!result) return Fail(error);
   // The error mode's pixels are angles: the heat map and its colour bar are drawn after.
   if (render.options.mode == RenderMode::Error &&
-      !ColourErrorRender(render.options, &result, &error))
+      !ColourErrorImage(render.options, &result, &error))
     return Fail(output + ": " + error);
   ImageMetadata metadata = Metadata(render, result.camera, in.file, in.args.model.model);
   if (!in.args.frames.empty()) metadata.attributes.push_back({"patchlight:frame", frame.job.frame});
@@ -326,6 +333,10 @@ int RenderFrame(const FrameInputs& in, const PreparedFrame& frame) {
   const double writeSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - writeStart).count();
   if (!in.args.quiet) PrintSummary(output, render.options, result.stats, writeSeconds);
+  if (!in.args.quiet && render.options.region)
+    std::fprintf(stderr, "patchlight: region %s of the %dx%d frame\n",
+                 FormatRegion(*render.options.region).c_str(), render.options.width,
+                 render.options.height);
   return 0;
 }
 
@@ -494,6 +505,14 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_flag("--skip-existing", args->skipExisting,
                 "Skip frames whose output file exists (outputs are written atomically, so an "
                 "existing one is complete)");
+  cmd->add_option("--region", args->region,
+                  "Render only the pixels x in [X0,X1), y in [Y0,Y1) of the frame: X0,Y0,X1,Y1 "
+                  "(pbrt-v4's pixel bounds). The pixels equal the whole render's bit for bit; "
+                  "EXR and TIFF store the region inside the frame's display window, PNG the "
+                  "cropped pixels with the offset (oFFs) and frame size (text); assemble with "
+                  "'patchlight merge' or, for EXR, oiiotool --paste (docs/outputs.md). Depth "
+                  "mode, and error mode without --max-error, still compute every tile for the "
+                  "frame's value range");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +
