@@ -30,6 +30,15 @@ find_package(ZLIB REQUIRED)  # the PNG writer (render/io/png_writer.cpp)
 # Google Highway: the batched Bézier kernels, one per instruction set, picked at run time
 # (surfaces/bezier_kernels.cpp). Debian ships its CMake config.
 find_package(hwy 1.0 REQUIRED)
+# MPI, optional: `mpirun -np N patchlight render|study` shares the work between processes
+# (samples/mpi_session.h). Open MPI on Debian (scripts/install-deps.sh); without it, or with
+# -DPATCHLIGHT_WITH_MPI=OFF, the program is built for one process. No deprecated C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+option(PATCHLIGHT_WITH_MPI "Share render and study work between the ranks of mpirun" ${MPI_CXX_FOUND})
+if(PATCHLIGHT_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "PATCHLIGHT_WITH_MPI is ON but no MPI for C++ was found")
+endif()
 # Debian's OpenImageIOConfig.cmake names a missing /usr/include/opencv4; pkg-config works.
 # Only the patchlight_oiio module links it (render/CMakeLists.txt).
 find_package(PkgConfig REQUIRED)

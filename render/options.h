@@ -70,6 +70,12 @@ enum class ShadeFrequency {
 /// holds, and the rule that picks one representative sample per pixel).
 enum class Aov { Z, N, P, UV, Patch, Error };
 
+/// A tile of the render's grid: pixels x in [x0, x1), y in [y0, y1); index = ty·tilesX + tx.
+struct TileRect {
+  int index = 0;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Phong;
   int width = 1920;  ///< 1..kMaxImageSide (render/limits.h), as is height
@@ -97,6 +103,16 @@ struct RenderOptions {
   /// Called after each finished tile with (tiles done, tiles in all), from the worker threads
   /// (at the same time from several: it must be thread-safe, and quick). Empty: not called.
   std::function<void(int done, int total)> progress{};
+  /// A share of the tiles only (a frame rendered by several processes): called from the worker
+  /// threads (at the same time from several: thread-safe) with the number of tiles, it returns
+  /// the index of the next tile this render computes, or -1 when it has none left. Tiles never
+  /// returned keep 0 pixels and no-hit AOVs, and the Depth mode is left unnormalized
+  /// (NormalizeDepth over every share's RenderStats::depthMin/depthMax, render/renderer.h).
+  /// Empty: every tile.
+  std::function<int(int tiles)> nextTile{};
+  /// Called from the worker threads after each tile computed, once its pixels and AOVs are in
+  /// the image (thread-safe, as progress). Empty: not called.
+  std::function<void(const TileRect& tile)> tileDone{};
   /// AOVs to compute (Image::aovChannels), in this order; empty: none.
   std::vector<Aov> aovs{};
 };

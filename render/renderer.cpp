@@ -272,10 +272,15 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
   std::atomic<int> tilesDone{0};
   const Clock::time_point tTiles = Clock::now();
+  const int numTiles = tilesX * tilesY;
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const auto& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, numTiles, 1), [&](const auto& range) {
       TileWorkspace& ws = workspaces.local();
-      for (int t = range.begin(); t != range.end(); ++t) {
+      for (int k = range.begin(); k != range.end(); ++k) {
+        // A share of the tiles (RenderOptions::nextTile): each slot computes the source's next
+        // tile, if it has one left; as many slots as tiles.
+        const int t = options.nextTile ? options.nextTile(numTiles) : k;
+        if (t < 0 || t >= numTiles) continue;
         const int tx = t % tilesX, ty = t / tilesX;
         const int x0 = tx * tileSize, y0 = ty * tileSize;
         const int x1 = std::min(width, x0 + tileSize), y1 = std::min(height, y0 + tileSize);
@@ -290,6 +295,7 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         // No patch reaches this tile: its pixels stay background (0), unless AOVs need their
         // no-hit values written.
         if (bin.empty() && options.aovs.empty()) {
+          if (options.tileDone) options.tileDone({t, x0, y0, x1, y1});
           if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
           continue;
         }
@@ -312,6 +318,7 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
+        if (options.tileDone) options.tileDone({t, x0, y0, x1, y1});
         if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
       }
     });
@@ -331,12 +338,13 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   return range;
 }
 
+}  // namespace
+
 // Depth: the film filtered raw depth·coverage; the map d → (d − dmin)/(dmax − dmin) is affine,
 // so applying it to premultiplied pixels is exact: c' = (c − α·dmin)/(dmax − dmin). It stays in
 // Render (the mode is "depth normalized to the visible range", and only the tile pass sees
 // every visible sample's depth); the raw depth is the Z AOV.
-void NormalizeDepth(const ValueRange& depth, Image* image) {
-  const float minDepth = depth.min, maxDepth = depth.max;
+void NormalizeDepth(float minDepth, float maxDepth, Image* image) {
   const float range = maxDepth > minDepth ? maxDepth - minDepth : 0.0f;
   const float inv = range > 0.0f ? 1.0f / range : 0.0f;
   for (size_t p = 0; p < image->rgba.size(); p += 4) {
@@ -348,8 +356,6 @@ void NormalizeDepth(const ValueRange& depth, Image* image) {
     }
   }
 }
-
-}  // namespace
 
 RenderResult Render(const Scene& scene, const RenderOptions& options, std::string* error) {
   const Clock::time_point tStart = Clock::now();
@@ -369,7 +375,11 @@ RenderResult Render(const Scene& scene, const RenderOptions& options, std::strin
   const ValueRange range =
       TilePass(scene, options, setup, diced, tiles, arena, &result.image, &stats);
 
-  if (options.mode == RenderMode::Depth) NormalizeDepth(range, &result.image);
+  if (options.mode == RenderMode::Depth) {
+    stats.depthMin = range.min;
+    stats.depthMax = range.max;
+    if (!options.nextTile) NormalizeDepth(range.min, range.max, &result.image);
+  }
   // Error: the pixels keep the filtered angle·coverage (data); render/post/error_map.h colours
   // them over [0, this maximum] (or a fixed one).
   if (options.mode == RenderMode::Error)

@@ -55,6 +55,9 @@ struct RenderStats {
   /// Error mode: the largest angle (degrees) between mesh and exact normal over the visible
   /// samples of the image's pixels; 0 in other modes.
   double maxErrorDegrees = 0.0;
+  /// Depth mode: the range of visible depths the pixels are normalized to (infinity, −infinity
+  /// when nothing is visible); 0 in other modes.
+  float depthMin = 0.0f, depthMax = 0.0f;
 };
 
 /// What a render returns: the film's pixels and AOVs, and what the render resolved, so that
@@ -80,6 +83,12 @@ RenderResult Render(const Scene& scene, const RenderOptions& options, std::strin
 /// bar never covers it and the model stays centred. For programs that lay given camera pieces
 /// over the framing.
 CameraDesc FrameScene(const Scene& scene, const RenderOptions& options);
+
+/// The Depth mode's normalization, in place: premultiplied raw depth c to
+/// (c − α·minDepth)/(maxDepth − minDepth), clamped to [0, α]. Render applies it unless
+/// RenderOptions::nextTile renders a share of the tiles; then the caller does, over the range
+/// of every share.
+void NormalizeDepth(float minDepth, float maxDepth, Image* image);
 
 /// One line describing the settings (mode, size, samples, filter, shading rate, seed), for an
 /// image's ImageDescription.

@@ -9,6 +9,15 @@ target_sources(patchlight PRIVATE
   cli_model.cpp
   progress_bar.cpp
 )
+# Under mpirun the ranks share a frame's tiles and a study's cells (samples/mpi_session.h);
+# without MPI the same header is implemented for one process.
+target_sources(patchlight PRIVATE render_shared.cpp study_shared.cpp allowed_cores.cpp)
+if(PATCHLIGHT_WITH_MPI)
+  target_sources(patchlight PRIVATE mpi_session.cpp)
+  target_link_libraries(patchlight PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(patchlight PRIVATE mpi_session_none.cpp)
+endif()
 # patchlight study: normal-accuracy studies.
 target_sources(patchlight PRIVATE cli_study.cpp)
 target_link_libraries(patchlight PRIVATE render surfaces shading CLI11::CLI11 patchlight_warnings)

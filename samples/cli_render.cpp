@@ -8,7 +8,9 @@
 #include "samples/cli.h"
 #include "samples/cli_model.h"
 #include "samples/cli_shorthands.h"
+#include "samples/mpi_session.h"
 #include "samples/progress_bar.h"
+#include "samples/render_shared.h"
 
 #include "render/aov.h"
 #include "render/camera.h"
@@ -63,6 +65,7 @@ struct RenderArgs {
   bool quiet = false;
   std::string aovs;
   std::optional<int> bits;
+  std::string mpiTiles = "interleaved";
 };
 
 // The flags of RenderOptions' fields.
@@ -242,11 +245,26 @@ ImageMetadata Metadata(const ResolvedRender& render, const CameraDesc& usedCamer
 // not --quiet.
 RenderResult RenderImage(const ResolvedRender& render, bool quiet, std::string* error) {
   RenderOptions options = render.options;
+  // On the cores this process was given (mpirun's binding, taskset, a batch system's cgroup).
+  if (options.threads == 0) options.threads = AllowedCores();
   ProgressBar progress("rendering", !quiet && ProgressBar::StderrIsTerminal());
   options.progress = [&progress](int done, int total) { progress.Update(done, total); };
   RenderResult result = Render(render.scene, options, error);
   progress.Finish();
   return result;
+}
+
+// One frame shared by the ranks of an MPI job (samples/render_shared.h); rank 0 prints every
+// rank's costs unless --quiet. No progress bar: N ranks would draw over each other.
+RenderResult RenderOnRanks(MpiSession& session, const ResolvedRender& render,
+                           const RenderArgs& args, double loadSeconds, std::string* error) {
+  RenderOptions options = render.options;
+  if (options.threads == 0) options.threads = AllowedCores();
+  SharedRender shared = RenderSharedTiles(session, render.scene, options,
+                                          *ParseWorkAssignment(args.mpiTiles), loadSeconds, error);
+  if (shared.result && session.Rank() == 0 && !args.quiet)
+    std::fputs(DescribeRankCosts(shared.costs).c_str(), stderr);
+  return std::move(shared.result);
 }
 
 void PrintSummary(const std::string& output, const RenderOptions& options, const RenderStats& stats,
@@ -263,6 +281,8 @@ void PrintSummary(const std::string& output, const RenderOptions& options, const
 }
 
 int RunRender(const RenderArgs& args) {
+  MpiSession session;  // one rank unless mpirun started this process
+  const auto loadStart = std::chrono::steady_clock::now();
   std::string error;
   const std::string& input = args.model.model;
 
@@ -290,8 +310,14 @@ int RunRender(const RenderArgs& args) {
   if (!CheckOutputFormat(output, render.options, args.bits, &writeOptions, &error))
     return Fail(error);
 
-  // 4. Render, then write the image with its settings.
-  RenderResult result = RenderImage(render, args.quiet, &error);
+  // 4. Render (the ranks of an MPI job share the tiles; rank 0 writes), then write the image
+  //    with its settings.
+  const double loadSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
+  RenderResult result = session.Size() > 1
+                            ? RenderOnRanks(session, render, args, loadSeconds, &error)
+                            : RenderImage(render, args.quiet, &error);
+  if (session.Rank() != 0) return result ? 0 : 1;  // rank 0 reports
   if (!result) return Fail(error);
   // The error mode's pixels are angles: the heat map and its colour bar are drawn after.
   if (render.options.mode == RenderMode::Error &&
@@ -398,6 +424,12 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--bits", args->bits,
                   "Bits per channel of .png and .tif: 8 or 16 (default 8; .exr is float)")
       ->check(CLI::IsMember(std::vector<int>{8, 16}));
+  cmd->add_option("--mpi-tiles", args->mpiTiles,
+                  "Under mpirun: how the ranks share a frame's tiles: interleaved (tile k to rank "
+                  "k mod N, no messages while rendering) or dynamic (rank 0 hands out the next "
+                  "tile to whichever rank asks); default interleaved. Rank 0 writes the image, "
+                  "the same bytes as one process (docs/cluster.md)")
+      ->check(CLI::IsMember({"interleaved", "dynamic"}));
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +

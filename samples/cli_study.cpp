@@ -6,6 +6,8 @@
 // file or replaces a good one.
 #include "samples/cli.h"
 #include "samples/cli_model.h"
+#include "samples/mpi_session.h"
+#include "samples/study_shared.h"
 
 #include "surfaces/normal_study.h"
 #include "surfaces/subdivision_surface.h"
@@ -100,7 +102,14 @@ void PrintTable(const StudyResult& result, const std::string& model, const Study
   }
 }
 
+// The refusal of --refine for a model that is no subdivision cage.
+std::string NotACageError(const LoadedModel& model) {
+  return "--refine: " + model.source + " is a " + model.kind +
+         " model, not a subdivision cage (only an OBJ of polygons alone has one)";
+}
+
 int RunStudy(const StudyArgs& args) {
+  MpiSession session;  // one rank unless mpirun started this process
   StudyOptions options;
   options.levels = args.levels;
   options.jitter = args.jitter;
@@ -141,12 +150,19 @@ int RunStudy(const StudyArgs& args) {
   StudyResult result;
   // The limit-tessellation study runs unless --refine alone was given.
   const bool limitStudy = args.refine.empty() || args.levelsGiven;
-  if (limitStudy && !RunNormalStudy(*model.surface, options, &result, &error)) return Fail(error);
-  if (!args.refine.empty()) {
+  if (session.Size() > 1) {
+    // The ranks of an MPI job share the levels (samples/study_shared.h); rank 0 writes.
+    const StudyStep failed =
+        RunStudyOnRanks(session, *model.surface, options, limitStudy, args.refine, &result, &error);
+    if (session.Rank() != 0) return 0;
+    if (failed == StudyStep::NotACage) return Fail(NotACageError(model));
+    if (failed != StudyStep::Done)
+      return Fail(failed == StudyStep::Refine ? "--refine: " + error : error);
+  } else if (limitStudy && !RunNormalStudy(*model.surface, options, &result, &error))
+    return Fail(error);
+  if (session.Size() == 1 && !args.refine.empty()) {
     auto subdiv = std::dynamic_pointer_cast<const SubdivisionSurface>(model.surface);
-    if (!subdiv)
-      return Fail("--refine: " + model.source + " is a " + model.kind +
-                  " model, not a subdivision cage (only an OBJ of polygons alone has one)");
+    if (!subdiv) return Fail(NotACageError(model));
     if (!RunRefinedCageStudy(*subdiv, args.refine, options.methods, &result, &error))
       return Fail("--refine: " + error);
   }

@@ -267,6 +267,15 @@ std::vector<ConvergenceOrder> ConvergenceOrders(std::span<const StudyRow> rows) 
   return orders;
 }
 
+bool StudyLevel(const PatchSet& surface, const StudyOptions& options, int level,
+                std::vector<StudyRow>* rows, std::string* error) {
+  NormalMesh mesh;
+  MeshOptions meshOptions{.level = level, .jitter = options.jitter, .seed = options.seed};
+  if (!BuildMesh(surface, meshOptions, &mesh, error)) return false;
+  *rows = StudyMesh(surface, mesh, options.methods, options.samplesPerTriangle, options.seed);
+  return true;
+}
+
 bool RunNormalStudy(const PatchSet& surface, const StudyOptions& options, StudyResult* result,
                     std::string* error) {
   if (options.levels.empty()) {
@@ -275,11 +284,8 @@ bool RunNormalStudy(const PatchSet& surface, const StudyOptions& options, StudyR
   }
   StudyResult out;
   for (int level : options.levels) {
-    NormalMesh mesh;
-    MeshOptions meshOptions{.level = level, .jitter = options.jitter, .seed = options.seed};
-    if (!BuildMesh(surface, meshOptions, &mesh, error)) return false;
-    std::vector<StudyRow> rows =
-        StudyMesh(surface, mesh, options.methods, options.samplesPerTriangle, options.seed);
+    std::vector<StudyRow> rows;
+    if (!StudyLevel(surface, options, level, &rows, error)) return false;
     out.rows.insert(out.rows.end(), rows.begin(), rows.end());
   }
   out.orders = ConvergenceOrders(out.rows);

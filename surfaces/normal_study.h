@@ -131,6 +131,11 @@ std::optional<double> LogLogSlope(std::span<const double> levels, std::span<cons
 /// Orders for every (source, method, site) that appears in `rows`.
 std::vector<ConvergenceOrder> ConvergenceOrders(std::span<const StudyRow> rows);
 
+/// The rows of one level of RunNormalStudy: the level's mesh built (BuildMesh) and studied
+/// (StudyMesh); false and BuildMesh's one-line *error. Levels are independent of each other.
+bool StudyLevel(const PatchSet& surface, const StudyOptions& options, int level,
+                std::vector<StudyRow>* rows, std::string* error);
+
 /// Runs the whole study; false and a one-line *error for an impossible option.
 bool RunNormalStudy(const PatchSet& surface, const StudyOptions& options, StudyResult* result,
                     std::string* error);
