@@ -3,10 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <limits>
 #include <mutex>
 
 namespace patchlight {
@@ -106,6 +104,7 @@ SharedRender RenderSharedTiles(MpiSession& session, const Scene& scene,
     work.Finish();
     cost.tiles = work.Taken();
   }
+  cost.threads = result.stats.threads;
   cost.diceSeconds = result.stats.diceSeconds;
   cost.tilesSeconds = result.stats.tilesSeconds;
 
@@ -164,11 +163,12 @@ std::string DescribeRankCosts(const std::vector<RankCost>& costs) {
   char line[256];
   for (size_t r = 0; r < costs.size(); ++r) {
     const RankCost& c = costs[r];
-    std::snprintf(line, sizeof line,
-                  "patchlight: rank %zu/%zu: start %.3f s, load %.3f s, dice %.3f s, %d tiles in "
-                  "%.3f s, assemble %.3f s, sent %lld bytes\n",
-                  r, costs.size(), c.startSeconds, c.loadSeconds, c.diceSeconds, c.tiles,
-                  c.tilesSeconds, c.assembleSeconds, static_cast<long long>(c.bytesSent));
+    std::snprintf(
+        line, sizeof line,
+        "patchlight: rank %zu/%zu: %d threads, start %.3f s, load %.3f s, dice %.3f s, %d tiles in "
+        "%.3f s, assemble %.3f s, sent %lld bytes\n",
+        r, costs.size(), c.threads, c.startSeconds, c.loadSeconds, c.diceSeconds, c.tiles,
+        c.tilesSeconds, c.assembleSeconds, static_cast<long long>(c.bytesSent));
     text += line;
   }
   return text;

@@ -27,6 +27,7 @@ struct RankCost {
   double diceSeconds = 0.0;      ///< RenderStats::diceSeconds (every rank dices everything)
   double tilesSeconds = 0.0;     ///< wall time of this rank's tile pass
   double assembleSeconds = 0.0;  ///< packing, sending (or receiving and pasting) tiles
+  int threads = 0;               ///< this rank's thread pool (RenderStats::threads)
   int tiles = 0;                 ///< tiles this rank computed
   int64_t bytesSent = 0;         ///< bytes this rank sent rank 0 (0 on rank 0)
 };
@@ -47,8 +48,8 @@ SharedRender RenderSharedTiles(MpiSession& session, const Scene& scene,
                                const RenderOptions& options, WorkAssignment assignment,
                                double loadSeconds, std::string* error);
 
-/// One line per rank for stderr: "patchlight: rank R/N: start … s, load … s, dice … s, T tiles in
-/// … s, assemble … s, sent B bytes".
+/// One line per rank for stderr: "patchlight: rank R/N: P threads, start … s, load … s, dice … s,
+/// T tiles in … s, assemble … s, sent B bytes".
 std::string DescribeRankCosts(const std::vector<RankCost>& costs);
 
 }  // namespace patchlight

@@ -103,6 +103,10 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_trim_test.py
                    $<TARGET_FILE:patchlight>)
 endif()
+# patchlight under mpirun: the same bytes as one process (builds with MPI only).
+if(PATCHLIGHT_WITH_MPI)
+  add_subdirectory(mpi)
+endif()
 # Reconstruction filters against OpenImageIO's Filter2D.
 target_sources(unit_tests PRIVATE
   filters_test.cpp
