@@ -10,6 +10,8 @@ CASE is one of
               (coloured over every rank's largest error)
   study       study CSV and JSON of the teapot (levels) and a subdivision cage (levels and
               --refine) at -np 2 and 3
+  frames      --frames over ranks: as many frames as ranks or more (whole frames to ranks, each
+              writing its own), fewer (every frame's tiles shared), and --skip-existing
   threads     each rank's thread pool has as many threads as the rank has CPUs in its affinity
               mask (what the launcher gave it), and --threads overrides it
 
@@ -28,6 +30,8 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 CAGE = os.path.join(HERE, "..", "data", "subdiv", "catmark_cube.obj")
 SCENE = ["builtin:teapot", "--size", "160x120", "--spp", "4"]
+TURNTABLE = [os.path.join(HERE, "..", "..", "samples", "scenes", "turntable_teapot.json"),
+             "--size", "96x72", "--spp", "2"]
 
 
 class Runner:
@@ -145,6 +149,28 @@ def case_study(r, tmp):
             same_file(r, js, mjs, f"study {name} -np {ranks} JSON")
 
 
+def case_frames(r, tmp):
+    frames = [0, 2, 4, 6]
+
+    def render(tag, ranks, extra=()):
+        pattern = os.path.join(tmp, f"{tag}.##.png")
+        r.patchlight_run(["render"] + TURNTABLE + ["--frames", "0-6:2", "-q", "-o", pattern] +
+                         list(extra), ranks)
+        return [pattern.replace("##", f"{f:02d}") for f in frames]
+
+    serial = render("serial", None)
+    for tag, ranks in [("np3", 3), ("np4", 4), ("np6", 6)]:  # frames to ranks; np6: tiles
+        for a, b in zip(serial, render(tag, ranks)):
+            same_file(r, a, b, f"--frames -np {ranks}")
+    # A re-run after a lost frame renders only that one, the same file again.
+    shared = render("skip", 2)
+    os.remove(shared[1])
+    stamp = os.stat(shared[0]).st_mtime_ns
+    render("skip", 2, ["--skip-existing"])
+    same_file(r, serial[1], shared[1], "--skip-existing -np 2")
+    r.expect(os.stat(shared[0]).st_mtime_ns == stamp, "--skip-existing rewrote an existing frame")
+
+
 def case_threads(r, tmp):
     # What the launcher gives each rank, seen by a child of its own.
     probe = r.run([sys.executable, "-c", "import os; print(len(os.sched_getaffinity(0)))"], 2)
@@ -159,7 +185,8 @@ def case_threads(r, tmp):
 
 
 CASES = {"render-png": case_render_png, "render-exr": case_render_exr,
-         "render-modes": case_render_modes, "study": case_study, "threads": case_threads}
+         "render-modes": case_render_modes, "study": case_study, "frames": case_frames,
+         "threads": case_threads}
 
 
 def main():
