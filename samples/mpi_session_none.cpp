@@ -2,10 +2,21 @@
 #include "samples/mpi_session.h"
 
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 
 namespace patchlight {
 
-MpiSession::MpiSession() = default;
+// Started by mpirun all the same: say once (rank 0) that every process does the whole job.
+MpiSession::MpiSession() {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (size && std::atoi(size) > 1 && rank && std::atoi(rank) == 0)
+    std::fprintf(stderr,
+                 "patchlight: built without MPI (PATCHLIGHT_WITH_MPI off): each of the %s "
+                 "processes does the whole job\n",
+                 size);
+}
 MpiSession::~MpiSession() = default;
 
 bool MpiSession::AllTrue(bool ok) {
