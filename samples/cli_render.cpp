@@ -70,6 +70,8 @@ struct RenderArgs {
   std::optional<int> bits;
   std::string frames;  // --frames A-B[:STEP]; empty: frame 0 to the output as named
   bool skipExisting = false;
+  // Interleaved by default: no message while rendering and no dispatcher on rank 0, and with
+  // many tiles per rank (2040 at 1080p) the scattered tiles balance (docs/cluster.md).
   std::string mpiTiles = "interleaved";
 };
 
@@ -412,7 +414,7 @@ int RunRender(const RenderArgs& args) {
   PreparedFrame prepared;
   for (const FrameJob& job : jobs)
     if (!PrepareFrame(frameInputs, job, &prepared, &error)) return Fail(error);
-  const double loadSeconds = std::chrono::duration<double>(start - loadStart).count();
+  double loadSeconds = std::chrono::duration<double>(start - loadStart).count();  // once
   if (session.Size() > 1 && jobs.size() >= size_t(session.Size()))
     return RenderFramesOnRanks(session, frameInputs, jobs, requested);
   for (const FrameJob& job : jobs) {
@@ -420,6 +422,7 @@ int RunRender(const RenderArgs& args) {
     const int status =
         RenderFrame(frameInputs, prepared, session.Size() > 1 ? &session : nullptr, loadSeconds);
     if (status != 0) return status;
+    loadSeconds = 0.0;
   }
   if (!args.quiet && requested > 1 && session.Rank() == 0)
     PrintFramesSummary(

@@ -112,6 +112,8 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(cli_frames PROPERTIES
                        ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
 endif()
+# A frame rendered as shares of its tiles (the hook of samples/render_shared.cpp), pasted.
+target_sources(unit_tests PRIVATE tile_share_test.cpp)
 # patchlight under mpirun: the same bytes as one process (builds with MPI only).
 if(PATCHLIGHT_WITH_MPI)
   add_subdirectory(mpi)
