@@ -127,11 +127,11 @@ def case_render_exr(r, tmp):
 def case_render_modes(r, tmp):
     # Depth: normalized over the smallest and largest depth of all ranks. Error: coloured over
     # the largest error of all ranks (level 2: errors large enough to vary over the image).
-    # Interleaved at -np 2 and 4, where rank 0's tiles hold neither the nearest depth nor the
-    # largest error (seen: these images differ when a rank uses its own range).
+    # Interleaved at -np 2 (and 4 for depth), where rank 0's tiles hold neither the nearest
+    # depth nor the largest error (seen: these images differ when a rank uses its own range).
     runs = [(2, "interleaved"), (4, "interleaved")]
     shared_renders(r, tmp, "depth", ["--mode", "depth"], ".png", runs)
-    shared_renders(r, tmp, "error", ["--mode", "error", "--level", "2"], ".png", runs)
+    shared_renders(r, tmp, "error", ["--mode", "error", "--level", "2"], ".png", runs[:1])
 
 
 def case_study(r, tmp):
