@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <climits>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <thread>
