@@ -81,6 +81,12 @@ struct PixelRegion {
   bool operator==(const PixelRegion&) const = default;
 };
 
+/// A tile of the render's grid: pixels x in [x0, x1), y in [y0, y1); index = ty·tilesX + tx.
+struct TileRect {
+  int index = 0;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Phong;
   int width = 1920;  ///< 1..kMaxImageSide (render/limits.h), as is height
@@ -112,6 +118,19 @@ struct RenderOptions {
   /// Called after each finished tile with (tiles done, tiles in all), from the worker threads
   /// (at the same time from several: it must be thread-safe, and quick). Empty: not called.
   std::function<void(int done, int total)> progress{};
+  /// A share of the tiles only (a frame rendered by several processes): called from the worker
+  /// threads (at the same time from several: thread-safe) with the number of tiles to compute
+  /// (those meeting the region, or every tile), it returns the position in that list of the
+  /// next tile this render computes, or -1 when it has none left. Tiles never
+  /// returned keep 0 pixels and no-hit AOVs, and the Depth mode is left unnormalized
+  /// (NormalizeDepth over every share's RenderStats::depthMin/depthMax, render/renderer.h).
+  /// Empty: every tile.
+  std::function<int(int tiles)> nextTile{};
+  /// Called from the worker threads after each tile computed, once its pixels and AOVs are in
+  /// the image (thread-safe, as progress), with the tile's pixels inside the region, in frame
+  /// coordinates; not called for a tile computed only for the frame's value range. Empty: not
+  /// called.
+  std::function<void(const TileRect& tile)> tileDone{};
   /// AOVs to compute (Image::aovChannels), in this order; empty: none.
   std::vector<Aov> aovs{};
   /// Render only these pixels of the width × height frame (non-empty, inside it); the image

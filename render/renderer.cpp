@@ -331,7 +331,11 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const auto& range) {
       TileWorkspace& ws = workspaces.local();
-      for (int i = range.begin(); i != range.end(); ++i) {
+      for (int k = range.begin(); k != range.end(); ++k) {
+        // A share of the listed tiles (RenderOptions::nextTile): each slot computes the source's
+        // next tile, if it has one left; as many slots as tiles.
+        const int i = options.nextTile ? options.nextTile(tileCount) : k;
+        if (i < 0 || i >= tileCount) continue;
         const int t = tileList[size_t(i)];
         const int tx = t % tilesX, ty = t / tilesX;
         const int x0 = tx * tileSize, y0 = ty * tileSize;
@@ -343,18 +347,19 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         region.height = (y1 - y0) + 2 * margin;
         region.strata = s.strata;
 
-        const std::vector<uint32_t>& bin = tiles.bins[t];
-        // No patch reaches this tile: its pixels stay background (0), unless AOVs need their
-        // no-hit values written.
-        if (bin.empty() && options.aovs.empty()) {
-          if (options.progress) options.progress(++tilesDone, tileCount);
-          continue;
-        }
         // The tile's pixels inside the output region (empty for a tile computed only for the
         // frame's range).
         const int ox0 = std::max(x0, out.x0), oy0 = std::max(y0, out.y0);
         const int ox1 = std::min(x1, out.x1), oy1 = std::min(y1, out.y1);
         const bool owns = ox0 < ox1 && oy0 < oy1;
+        const std::vector<uint32_t>& bin = tiles.bins[t];
+        // No patch reaches this tile: its pixels stay background (0), unless AOVs need their
+        // no-hit values written.
+        if (bin.empty() && options.aovs.empty()) {
+          if (owns && options.tileDone) options.tileDone({t, ox0, oy0, ox1, oy1});
+          if (options.progress) options.progress(++tilesDone, tileCount);
+          continue;
+        }
         const Clock::time_point a = Clock::now();
         ws.samples.Reset(region, options.seed, options.mode == RenderMode::Wireframe);
         ws.samples.occlusionCulling = s.dice.cull;
@@ -376,6 +381,7 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
+        if (owns && options.tileDone) options.tileDone({t, ox0, oy0, ox1, oy1});
         if (options.progress) options.progress(++tilesDone, tileCount);
       }
     });
@@ -395,12 +401,13 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   return range;
 }
 
+}  // namespace
+
 // Depth: the film filtered raw depth·coverage; the map d → (d − dmin)/(dmax − dmin) is affine,
 // so applying it to premultiplied pixels is exact: c' = (c − α·dmin)/(dmax − dmin). It stays in
 // Render (the mode is "depth normalized to the visible range", and only the tile pass sees
 // every visible sample's depth); the raw depth is the Z AOV.
-void NormalizeDepth(const ValueRange& depth, Image* image) {
-  const float minDepth = depth.min, maxDepth = depth.max;
+void NormalizeDepth(float minDepth, float maxDepth, Image* image) {
   const float range = maxDepth > minDepth ? maxDepth - minDepth : 0.0f;
   const float inv = range > 0.0f ? 1.0f / range : 0.0f;
   for (size_t p = 0; p < image->rgba.size(); p += 4) {
@@ -412,8 +419,6 @@ void NormalizeDepth(const ValueRange& depth, Image* image) {
     }
   }
 }
-
-}  // namespace
 
 RenderResult Render(const Scene& scene, const RenderOptions& options, std::string* error) {
   const Clock::time_point tStart = Clock::now();
@@ -433,7 +438,11 @@ RenderResult Render(const Scene& scene, const RenderOptions& options, std::strin
   const ValueRange range =
       TilePass(scene, options, setup, diced, tiles, arena, &result.image, &stats);
 
-  if (options.mode == RenderMode::Depth) NormalizeDepth(range, &result.image);
+  if (options.mode == RenderMode::Depth) {
+    stats.depthMin = range.min;
+    stats.depthMax = range.max;
+    if (!options.nextTile) NormalizeDepth(range.min, range.max, &result.image);
+  }
   // Error: the pixels keep the filtered angle·coverage (data); render/post/error_map.h colours
   // them over [0, this maximum] (or a fixed one).
   if (options.mode == RenderMode::Error)

@@ -12,7 +12,9 @@
 #include "samples/cli_model.h"
 #include "samples/cli_region.h"
 #include "samples/cli_shorthands.h"
+#include "samples/mpi_session.h"
 #include "samples/progress_bar.h"
+#include "samples/render_shared.h"
 
 #include "render/aov.h"
 #include "render/camera.h"
@@ -73,6 +75,9 @@ struct RenderArgs {
   std::string frames;  // --frames A-B[:STEP]; empty: frame 0 to the output as named
   bool skipExisting = false;
   std::string region;  // --region X0,Y0,X1,Y1; empty: the whole frame
+  // Interleaved by default: no message while rendering and no dispatcher on rank 0, and with
+  // many tiles per rank (2040 at 1080p) the scattered tiles balance (docs/cluster.md).
+  std::string mpiTiles = "interleaved";
 };
 
 // The flags of RenderOptions' fields.
@@ -253,11 +258,26 @@ ImageMetadata Metadata(const ResolvedRender& render, const CameraDesc& usedCamer
 // not --quiet.
 RenderResult RenderImage(const ResolvedRender& render, bool quiet, std::string* error) {
   RenderOptions options = render.options;
+  // On the cores this process was given (mpirun's binding, taskset, a batch system's cgroup).
+  if (options.threads == 0) options.threads = AllowedCores();
   ProgressBar progress("rendering", !quiet && ProgressBar::StderrIsTerminal());
   options.progress = [&progress](int done, int total) { progress.Update(done, total); };
   RenderResult result = Render(render.scene, options, error);
   progress.Finish();
   return result;
+}
+
+// One frame shared by the ranks of an MPI job (samples/render_shared.h); rank 0 prints every
+// rank's costs unless --quiet. No progress bar: N ranks would draw over each other.
+RenderResult RenderOnRanks(MpiSession& session, const ResolvedRender& render,
+                           const RenderArgs& args, double loadSeconds, std::string* error) {
+  RenderOptions options = render.options;
+  if (options.threads == 0) options.threads = AllowedCores();
+  SharedRender shared = RenderSharedTiles(session, render.scene, options,
+                                          *ParseWorkAssignment(args.mpiTiles), loadSeconds, error);
+  if (shared.result && session.Rank() == 0 && !args.quiet)
+    std::fputs(DescribeRankCosts(shared.costs).c_str(), stderr);
+  return std::move(shared.result);
 }
 
 void PrintSummary(const std::string& output, const RenderOptions& options, const RenderStats& stats,
@@ -315,12 +335,16 @@ bool PrepareFrame(const FrameInputs& in, const FrameJob& job, PreparedFrame* fra
 }
 
 // Renders a prepared frame, then writes the image with its settings (and, with --frames, its
-// frame number); returns the exit status.
-int RenderFrame(const FrameInputs& in, const PreparedFrame& frame) {
+// frame number); returns the exit status. With `ranks`, every rank of the MPI job computes a
+// share of the tiles (a collective), and rank 0 writes.
+int RenderFrame(const FrameInputs& in, const PreparedFrame& frame, MpiSession* ranks,
+                double loadSeconds) {
   std::string error;
   const ResolvedRender& render = *frame.render;
   const std::string& output = frame.job.output;
-  RenderResult result = RenderImage(render, in.args.quiet, &error);
+  RenderResult result = ranks ? RenderOnRanks(*ranks, render, in.args, loadSeconds, &error)
+                              : RenderImage(render, in.args.quiet, &error);
+  if (ranks && ranks->Rank() != 0) return result ? 0 : 1;  // rank 0 reports
   if (!result) return Fail(error);
   // The error mode's pixels are angles: the heat map and its colour bar are drawn after.
   if (render.options.mode == RenderMode::Error &&
@@ -340,7 +364,35 @@ int RenderFrame(const FrameInputs& in, const PreparedFrame& frame) {
   return 0;
 }
 
+// The frames of `jobs` shared by the ranks of an MPI job, whole (dynamic: one round trip per
+// frame, nothing against a frame's render); each rank renders its frames on its own cores and
+// writes them. A rank whose frame fails takes no more, and every rank ends in the same
+// collective, so a failure never leaves the job waiting.
+int RenderFramesOnRanks(MpiSession& session, const FrameInputs& in,
+                        const std::vector<FrameJob>& jobs, size_t requested) {
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  {
+    SharedWork work(session, WorkAssignment::Dynamic);
+    for (int i; status == 0 && (i = work.Next(int(jobs.size()))) >= 0;) {
+      PreparedFrame prepared;
+      std::string error;
+      status = PrepareFrame(in, jobs[i], &prepared, &error) ? RenderFrame(in, prepared, nullptr, 0)
+                                                            : Fail(error);
+    }
+    work.Finish();
+  }
+  const bool ok = session.AllTrue(status == 0);
+  if (ok && session.Rank() == 0 && !in.args.quiet && requested > 1)
+    PrintFramesSummary(
+        int(jobs.size()), int(requested - jobs.size()),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return ok ? 0 : 1;
+}
+
 int RunRender(const RenderArgs& args) {
+  MpiSession session;  // one rank unless mpirun started this process
+  const auto loadStart = std::chrono::steady_clock::now();
   std::string error;
   const std::string& input = args.model.model;
 
@@ -381,18 +433,28 @@ int RunRender(const RenderArgs& args) {
   std::vector<FrameJob> jobs{{0, output}};
   if (!args.frames.empty() && !FrameJobs(frames, output, &jobs, &error)) return Fail(error);
   const size_t requested = jobs.size();
-  if (args.skipExisting) jobs = MissingFrames(jobs, args.quiet);
+  // Under mpirun every rank has listed the missing frames before any rank writes one.
+  if (args.skipExisting) jobs = MissingFrames(jobs, args.quiet || session.Rank() != 0);
+  session.AllTrue(true);
 
   // 4. Every frame is checked before the first is rendered, then each is rendered and written.
+  //    Under mpirun, with at least as many frames as ranks, the ranks share the frames, each
+  //    writing its own; otherwise they share each frame's tiles, rank 0 writing.
   const auto start = std::chrono::steady_clock::now();
   PreparedFrame prepared;
   for (const FrameJob& job : jobs)
     if (!PrepareFrame(frameInputs, job, &prepared, &error)) return Fail(error);
+  double loadSeconds = std::chrono::duration<double>(start - loadStart).count();  // once
+  if (session.Size() > 1 && jobs.size() >= size_t(session.Size()))
+    return RenderFramesOnRanks(session, frameInputs, jobs, requested);
   for (const FrameJob& job : jobs) {
     if (!PrepareFrame(frameInputs, job, &prepared, &error)) return Fail(error);
-    if (const int status = RenderFrame(frameInputs, prepared); status != 0) return status;
+    const int status =
+        RenderFrame(frameInputs, prepared, session.Size() > 1 ? &session : nullptr, loadSeconds);
+    if (status != 0) return status;
+    loadSeconds = 0.0;
   }
-  if (!args.quiet && requested > 1)
+  if (!args.quiet && requested > 1 && session.Rank() == 0)
     PrintFramesSummary(
         int(jobs.size()), int(requested - jobs.size()),
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -513,6 +575,13 @@ CommandRunner AddRenderCommand(CLI::App& app) {
                   "'patchlight merge' or, for EXR, oiiotool --paste (docs/outputs.md). Depth "
                   "mode, and error mode without --max-error, still compute every tile for the "
                   "frame's value range");
+  cmd->add_option("--mpi-tiles", args->mpiTiles,
+                  "Under mpirun: how the ranks share a frame's tiles: interleaved (tile k to rank "
+                  "k mod N, no messages while rendering) or dynamic (rank 0 hands out the next "
+                  "tile to whichever rank asks); default interleaved. Rank 0 writes the image, "
+                  "the same bytes as one process. With at least as many --frames as ranks, the "
+                  "ranks share whole frames instead (docs/cluster.md)")
+      ->check(CLI::IsMember({"interleaved", "dynamic"}));
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +

@@ -7,6 +7,8 @@
 #include "samples/cli.h"
 #include "samples/cli_cad_mesh.h"
 #include "samples/cli_model.h"
+#include "samples/mpi_session.h"
+#include "samples/study_shared.h"
 
 #include "surfaces/cad_mesh_study.h"
 #include "surfaces/cad_reader.h"
@@ -170,10 +172,17 @@ int RunCadStudy(const StudyArgs& args) {
   return std::fflush(stdout) == 0 ? 0 : Fail("cannot write to standard output");
 }
 
+// The refusal of --refine for a model that is no subdivision cage.
+std::string NotACageError(const LoadedModel& model) {
+  return "--refine: " + model.source + " is a " + model.kind +
+         " model, not a subdivision cage (only an OBJ of polygons alone has one)";
+}
+
 int RunStudy(const StudyArgs& args) {
   if (IsCadFileName(args.model.model) && !args.levelsGiven) return RunCadStudy(args);
   if (args.deflectionsGiven)
     return Fail("--deflections: only for a CAD file studied without --levels (OpenCASCADE's mesh)");
+  MpiSession session;  // one rank unless mpirun started this process
   StudyOptions options;
   options.levels = args.levels;
   options.jitter = args.jitter;
@@ -214,12 +223,19 @@ int RunStudy(const StudyArgs& args) {
   StudyResult result;
   // The limit-tessellation study runs unless --refine alone was given.
   const bool limitStudy = args.refine.empty() || args.levelsGiven;
-  if (limitStudy && !RunNormalStudy(*model.surface, options, &result, &error)) return Fail(error);
-  if (!args.refine.empty()) {
+  if (session.Size() > 1) {
+    // The ranks of an MPI job share the levels (samples/study_shared.h); rank 0 writes.
+    const StudyStep failed =
+        RunStudyOnRanks(session, *model.surface, options, limitStudy, args.refine, &result, &error);
+    if (session.Rank() != 0) return 0;
+    if (failed == StudyStep::NotACage) return Fail(NotACageError(model));
+    if (failed != StudyStep::Done)
+      return Fail(failed == StudyStep::Refine ? "--refine: " + error : error);
+  } else if (limitStudy && !RunNormalStudy(*model.surface, options, &result, &error))
+    return Fail(error);
+  if (session.Size() == 1 && !args.refine.empty()) {
     auto subdiv = std::dynamic_pointer_cast<const SubdivisionSurface>(model.surface);
-    if (!subdiv)
-      return Fail("--refine: " + model.source + " is a " + model.kind +
-                  " model, not a subdivision cage (only an OBJ of polygons alone has one)");
+    if (!subdiv) return Fail(NotACageError(model));
     if (!RunRefinedCageStudy(*subdiv, args.refine, options.methods, &result, &error))
       return Fail("--refine: " + error);
   }
