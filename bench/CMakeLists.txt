@@ -10,3 +10,7 @@ target_sources(patchlight_bench PRIVATE
 )
 target_link_libraries(patchlight_bench PRIVATE render surfaces shading benchmark::benchmark_main
                       hwy::hwy patchlight_warnings)
+
+# The per-tile cost map behind bench/scaling_sim.py (docs/cluster.md, "Scaling"): CSV out.
+add_executable(patchlight_tile_costs tile_costs.cpp)
+target_link_libraries(patchlight_tile_costs PRIVATE render surfaces shading patchlight_warnings)

@@ -81,6 +81,9 @@ struct RenderOptions {
   double shadingRate = 4.0;         ///< longest micropolygon edge, pixels (see DiceOptions)
   int tileSize = 32;  ///< pixels per tile edge (capped so that a tile holds ≤ 2^18 samples)
   int threads = 0;    ///< 0: all cores
+  /// Fill RenderStats::tileCosts and patchTiles (bench/tile_costs.cpp: the cost map that the
+  /// scaling figures are computed from). Off: they stay empty.
+  bool recordCosts = false;
   ShadeFrequency shade = ShadeFrequency::PerPixel;
   /// Phong and Normals modes: move each shading point's (u,v) by Newton steps onto the surface
   /// point that projects exactly onto its samples' (mean) position (render/exact_hits.h).

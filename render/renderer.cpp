@@ -225,7 +225,9 @@ struct TileBins {
 // order, so depth ties resolve the same way always). Memory per tile stays bounded whatever
 // tileSize asks for: at most kMaxTileSamples samples (≈ 20 MB of buffers per thread); images do
 // not depend on the tile size.
-TileBins BinIntoTiles(const DicedScene& diced, const Setup& s, const RenderOptions& options) {
+// `spans` (when not null) gets each patch's range of tiles, for the cost map.
+TileBins BinIntoTiles(const DicedScene& diced, const Setup& s, const RenderOptions& options,
+                      std::vector<PatchTiles>* spans) {
   constexpr int kMaxTileSamples = 1 << 18;
   const int width = options.width, height = options.height, margin = s.margin;
   const int maxTile =
@@ -235,6 +237,11 @@ TileBins BinIntoTiles(const DicedScene& diced, const Setup& s, const RenderOptio
   t.tilesX = (width + t.tileSize - 1) / t.tileSize;
   t.tilesY = (height + t.tileSize - 1) / t.tileSize;
   t.bins.resize(size_t(t.tilesX) * t.tilesY);
+  if (spans) {
+    spans->assign(diced.patches.size(), PatchTiles{});
+    for (size_t i = 0; i < diced.patches.size(); ++i)
+      (*spans)[i].micropolygons = int64_t(diced.patches[i].triangles.size());
+  }
   for (const uint32_t i : FrontToBack(diced.patches)) {
     const DicedPatch& d = diced.patches[i];
     if (!diced.kept[i] || d.chunks.empty()) continue;
@@ -243,6 +250,7 @@ TileBins BinIntoTiles(const DicedScene& diced, const Setup& s, const RenderOptio
     const int ty0 = std::max(0, int(std::floor((d.y0 - margin) / t.tileSize)));
     const int tx1 = std::min(t.tilesX - 1, int(std::floor((d.x1 + margin) / t.tileSize)));
     const int ty1 = std::min(t.tilesY - 1, int(std::floor((d.y1 + margin) / t.tileSize)));
+    if (spans) (*spans)[i] = {tx0, ty0, tx1, ty1, (*spans)[i].micropolygons};
     for (int ty = ty0; ty <= ty1; ++ty)
       for (int tx = tx0; tx <= tx1; ++tx) t.bins[size_t(ty) * t.tilesX + tx].push_back(i);
   }
@@ -271,6 +279,7 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   const AovSetup aovSetup = MakeAovSetup(scene, options, s.shading, &image);
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
   std::atomic<int> tilesDone{0};
+  if (options.recordCosts) stats->tileCosts.assign(size_t(tilesX) * tilesY, TileCost{});
   const Clock::time_point tTiles = Clock::now();
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const auto& range) {
@@ -297,13 +306,14 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         ws.samples.Reset(region, options.seed, options.mode == RenderMode::Wireframe);
         ws.samples.occlusionCulling = s.dice.cull;
         ws.patches.clear();
+        int64_t overlaps = 0;
         for (uint32_t k = 0; k < bin.size(); ++k) {
           ws.patches.push_back(&diced.patches[bin[k]]);
-          ws.overlaps += RasterizePatch(diced.patches[bin[k]], k, s.nearDepth, ws.samples);
+          overlaps += RasterizePatch(diced.patches[bin[k]], k, s.nearDepth, ws.samples);
         }
         const Clock::time_point b = Clock::now();
-        ws.shaded += ShadeSamples(ws.samples, ws.patches, s.shading, ws.scratch, ws.colour, x0, y0,
-                                  x1, y1, &ws.minDepth, &ws.maxDepth);
+        const int64_t shaded = ShadeSamples(ws.samples, ws.patches, s.shading, ws.scratch,
+                                            ws.colour, x0, y0, x1, y1, &ws.minDepth, &ws.maxDepth);
         // AOVs (render/aov.h): one representative sample per pixel; counted as shading.
         WriteTileAovs(ws.samples, ws.patches, aovSetup, ws.aov, x0, y0, x1, y1, &image);
         const Clock::time_point c = Clock::now();
@@ -312,6 +322,9 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
+        ws.overlaps += overlaps;
+        ws.shaded += shaded;
+        if (options.recordCosts) stats->tileCosts[t] = {Seconds(a, d), shaded, overlaps};
         if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
       }
     });
@@ -364,8 +377,11 @@ RenderResult Render(const Scene& scene, const RenderOptions& options, std::strin
   stats.samplesPerPixel = setup.strata * setup.strata;
 
   const DicedScene diced = DiceScene(scene, setup, arena, &stats);
-  const TileBins tiles = BinIntoTiles(diced, setup, options);
+  const TileBins tiles =
+      BinIntoTiles(diced, setup, options, options.recordCosts ? &stats.patchTiles : nullptr);
   stats.tiles = tiles.tilesX * tiles.tilesY;
+  stats.tileSize = tiles.tileSize;
+  stats.tilesX = tiles.tilesX;
   const ValueRange range =
       TilePass(scene, options, setup, diced, tiles, arena, &result.image, &stats);
 

@@ -34,6 +34,21 @@
 
 namespace patchlight {
 
+/// One tile's work (RenderOptions::recordCosts): the wall time of its rasterize, shade and
+/// filter steps in the thread that ran it (0 for a tile no patch reaches, which is skipped).
+struct TileCost {
+  double seconds = 0.0;
+  int64_t samplesShaded = 0;  ///< visible samples shaded, its margin included
+  int64_t overlaps = 0;       ///< micropolygons rasterized into it
+};
+
+/// The tiles one patch reaches, inclusive ranges (tx0 > tx1 when culled or reaching none),
+/// and its micropolygons (RenderOptions::recordCosts): which ranks would dice it.
+struct PatchTiles {
+  int tx0 = 0, ty0 = 0, tx1 = -1, ty1 = -1;
+  int64_t micropolygons = 0;
+};
+
 /// What a render did, for the command line to print. Stage times of the tile stages
 /// (raster, shade, filter) are summed over threads; dice and the tile pass are wall times.
 struct RenderStats {
@@ -55,6 +70,10 @@ struct RenderStats {
   /// Error mode: the largest angle (degrees) between mesh and exact normal over the visible
   /// samples of the image's pixels; 0 in other modes.
   double maxErrorDegrees = 0.0;
+  int tileSize = 0;                    ///< pixels per tile edge, after the cap on samples per tile
+  int tilesX = 0;                      ///< tiles per row; tile t is (t mod tilesX, t div tilesX)
+  std::vector<TileCost> tileCosts;     ///< per tile, row-major (RenderOptions::recordCosts)
+  std::vector<PatchTiles> patchTiles;  ///< per patch, in scene order (recordCosts)
 };
 
 /// What a render returns: the film's pixels and AOVs, and what the render resolved, so that
