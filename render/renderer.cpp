@@ -319,12 +319,12 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         const Clock::time_point c = Clock::now();
         ResolvePixels(ws.samples, ws.colour, s.filter, x0, y0, x1, y1, ws.film, &image);
         const Clock::time_point d = Clock::now();
+        if (options.recordCosts) stats->tileCosts[t] = {Seconds(a, d), shaded, overlaps};
+        ws.overlaps += overlaps;
+        ws.shaded += shaded;
         ws.raster += Seconds(a, b);
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
-        ws.overlaps += overlaps;
-        ws.shaded += shaded;
-        if (options.recordCosts) stats->tileCosts[t] = {Seconds(a, d), shaded, overlaps};
         if (options.progress) options.progress(++tilesDone, tilesX * tilesY);
       }
     });
