@@ -10,15 +10,17 @@
 // machine is shared, and a median per tile keeps one disturbed repetition out of the map.
 //
 // Writes three CSV files:
-//   OUT_PREFIX.tiles.csv    tile,tx,ty,x0,y0,width,height,seconds,samples_shaded,overlaps
+//   OUT_PREFIX.tiles.csv    tile,tx,ty,x0,y0,width,height,seconds,cpu_seconds,samples_shaded,
+//                           overlaps (seconds: wall; cpu_seconds: the thread's CPU time)
 //   OUT_PREFIX.patches.csv  patch,tx0,ty0,tx1,ty1,micropolygons  (tiles reached, inclusive;
 //                           tx0 > tx1 for a patch culled or reaching no tile)
 //   OUT_PREFIX.summary.csv  key,value: the scene's fixed costs in seconds (load: scene file and
 //                           models; setup: Render's work outside dicing and the tile pass, i.e.
 //                           framing, lights, binning, image allocation; dice; write_png: encoding
 //                           and writing the 8-bit PNG, what rank 0 does once), the tile pass's
-//                           wall time, Render's wall and CPU seconds, image size, spp, tile
-//                           size, filter margin, counts.
+//                           wall time, Render's wall and CPU seconds, the fixed steps' CPU
+//                           seconds (*_cpu_seconds), image size, spp, tile size, filter
+//                           margin, counts.
 // Timings are for the figures of docs/cluster.md, never for tests.
 #include "render/film.h"
 #include "render/io/image_io.h"
@@ -157,16 +159,19 @@ int Run(const Args& a) {
     return 1;
   };
   std::vector<double> load, setup, dice, pass, write, wall, cpu;
-  std::vector<std::vector<double>> tileSeconds;
+  std::vector<double> loadCpu, writeCpu, fixedCpu;  // fixedCpu: Render's CPU outside the tiles
+  std::vector<std::vector<double>> tileSeconds, tileCpu;
   RenderResult last;
   RenderOptions options;
   const std::string png =
       (std::filesystem::temp_directory_path() / "patchlight_tile_costs.png").string();
   for (int r = 0; r < a.repeat; ++r) {
     const Clock::time_point t0 = Clock::now();
+    const double loadCpu0 = CpuSeconds();
     std::optional<ResolvedRender> scene = LoadScene(a, &error);
     if (!scene) return fail();
     load.push_back(Since(t0));
+    loadCpu.push_back(CpuSeconds() - loadCpu0);
     options = scene->options;
     options.recordCosts = true;
     const double cpu0 = CpuSeconds();
@@ -179,26 +184,34 @@ int Run(const Args& a) {
     pass.push_back(s.tilesSeconds);
     setup.push_back(s.totalSeconds - s.diceSeconds - s.tilesSeconds);
     tileSeconds.resize(s.tileCosts.size());
-    for (size_t t = 0; t < s.tileCosts.size(); ++t)
+    tileCpu.resize(s.tileCosts.size());
+    double sumTileCpu = 0.0;
+    for (size_t t = 0; t < s.tileCosts.size(); ++t) {
       tileSeconds[t].push_back(s.tileCosts[t].seconds);
+      tileCpu[t].push_back(s.tileCosts[t].cpuSeconds);
+      sumTileCpu += s.tileCosts[t].cpuSeconds;
+    }
+    fixedCpu.push_back(cpu.back() - sumTileCpu);
     const Clock::time_point tw = Clock::now();
+    const double writeCpu0 = CpuSeconds();
     ImageWriteOptions writeOptions;
     writeOptions.threads = 1;
     if (!WriteImage(png, last.image, ImageMetadata{}, writeOptions, &error)) return fail();
     write.push_back(Since(tw));
+    writeCpu.push_back(CpuSeconds() - writeCpu0);
   }
   std::filesystem::remove(png);
   const RenderStats& s = last.stats;
 
-  std::string tiles = "tile,tx,ty,x0,y0,width,height,seconds,samples_shaded,overlaps\n";
+  std::string tiles = "tile,tx,ty,x0,y0,width,height,seconds,cpu_seconds,samples_shaded,overlaps\n";
   const int w = last.image.width, h = last.image.height, T = s.tileSize;
   char line[256];
   for (size_t t = 0; t < s.tileCosts.size(); ++t) {
     const int tx = int(t) % s.tilesX, ty = int(t) / s.tilesX;
     const int x0 = tx * T, y0 = ty * T;
-    std::snprintf(line, sizeof line, "%zu,%d,%d,%d,%d,%d,%d,%.9f,%lld,%lld\n", t, tx, ty, x0, y0,
-                  std::min(T, w - x0), std::min(T, h - y0), Median(tileSeconds[t]),
-                  static_cast<long long>(s.tileCosts[t].samplesShaded),
+    std::snprintf(line, sizeof line, "%zu,%d,%d,%d,%d,%d,%d,%.9f,%.9f,%lld,%lld\n", t, tx, ty, x0,
+                  y0, std::min(T, w - x0), std::min(T, h - y0), Median(tileSeconds[t]),
+                  Median(tileCpu[t]), static_cast<long long>(s.tileCosts[t].samplesShaded),
                   static_cast<long long>(s.tileCosts[t].overlaps));
     tiles += line;
   }
@@ -238,6 +251,13 @@ int Run(const Args& a) {
   // time, and cpu/wall says how much (bench/scaling_sim.py can scale the map by it).
   add("render_wall_seconds", Median(wall));
   add("render_cpu_seconds", Median(cpu));
+  // CPU seconds of the fixed steps: load and write measured; Render's CPU time outside the
+  // tiles split between dicing and the rest of the set-up in proportion to their wall times.
+  const double diceShare = Median(dice) / std::max(1e-12, Median(dice) + Median(setup));
+  add("load_cpu_seconds", Median(loadCpu));
+  add("dice_cpu_seconds", Median(fixedCpu) * diceShare);
+  add("setup_cpu_seconds", Median(fixedCpu) * (1.0 - diceShare));
+  add("write_png_cpu_seconds", Median(writeCpu));
   if (!WriteFile(a.prefix + ".tiles.csv", tiles, &error) ||
       !WriteFile(a.prefix + ".patches.csv", patches, &error) ||
       !WriteFile(a.prefix + ".summary.csv", summary, &error))

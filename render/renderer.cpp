@@ -30,6 +30,7 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#include <time.h>
 
 namespace patchlight {
 namespace {
@@ -53,6 +54,18 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
+}
+
+// The calling thread's CPU time, seconds (0 without a per-thread CPU clock): the cost map's
+// measure of a tile's work that the machine's other load does not inflate.
+double ThreadCpuSeconds() {
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+#else
+  return 0.0;
+#endif
 }
 
 bool Validate(const Scene& scene, const RenderOptions& o, std::string* error) {
@@ -303,6 +316,7 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
           continue;
         }
         const Clock::time_point a = Clock::now();
+        const double cpuA = options.recordCosts ? ThreadCpuSeconds() : 0.0;
         ws.samples.Reset(region, options.seed, options.mode == RenderMode::Wireframe);
         ws.samples.occlusionCulling = s.dice.cull;
         ws.patches.clear();
@@ -319,7 +333,8 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         const Clock::time_point c = Clock::now();
         ResolvePixels(ws.samples, ws.colour, s.filter, x0, y0, x1, y1, ws.film, &image);
         const Clock::time_point d = Clock::now();
-        if (options.recordCosts) stats->tileCosts[t] = {Seconds(a, d), shaded, overlaps};
+        if (options.recordCosts)
+          stats->tileCosts[t] = {Seconds(a, d), ThreadCpuSeconds() - cpuA, shaded, overlaps};
         ws.overlaps += overlaps;
         ws.shaded += shaded;
         ws.raster += Seconds(a, b);

@@ -35,9 +35,12 @@
 namespace patchlight {
 
 /// One tile's work (RenderOptions::recordCosts): the wall time of its rasterize, shade and
-/// filter steps in the thread that ran it (0 for a tile no patch reaches, which is skipped).
+/// filter steps in the thread that ran it, and that thread's CPU time over them (on a shared
+/// machine the wall time also holds the time the thread waited for a core); both 0 for a tile
+/// no patch reaches, which is skipped.
 struct TileCost {
   double seconds = 0.0;
+  double cpuSeconds = 0.0;    ///< 0 where the platform has no per-thread CPU clock
   int64_t samplesShaded = 0;  ///< visible samples shaded, its margin included
   int64_t overlaps = 0;       ///< micropolygons rasterized into it
 };
