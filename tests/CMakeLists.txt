@@ -33,6 +33,7 @@ target_sources(unit_tests PRIVATE
   camera_test.cpp
   render_test.cpp
   render_invariants_test.cpp
+  render_costs_test.cpp  # the cost map behind bench/scaling_sim.py
   occlusion_test.cpp
   exact_hits_test.cpp
   image_io_test.cpp
