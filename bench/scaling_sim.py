@@ -4,6 +4,8 @@
     bench/scaling_sim.py measure --tile-costs build/rel/bench/patchlight_tile_costs --maps DIR
     bench/scaling_sim.py plot --maps DIR [--png docs/images/scaling.png] [--table FILE.md]
     bench/scaling_sim.py check --maps DIR      (the prediction for 1 and 2 ranks on this machine)
+    bench/scaling_sim.py runs --maps DIR --patchlight build/rel/patchlight --repeat 5
+                                               (the same, against real mpirun runs)
 
 `measure` renders the default teapot and the 1000-teapot grid of bench/teapot_grid.py (40x25,
 framed) at 1920x1080, 16 spp, in one thread, at tile sizes 8, 16, 32, 64 and 128 (126: the cap
@@ -208,7 +210,7 @@ def tile_pass(cmap, ranks, kind):
 
 def redundant_dicing(cmap, ranks, kind):
     """Patches diced by several ranks, culled to their tiles: Σ_r dice_r / dice − 1."""
-    return sum(culled_dice(cmap, ranks, kind)) / max(cmap.dice, 1e-12) - 1.0
+    return max(0.0, sum(culled_dice(cmap, ranks, kind)) / max(cmap.dice, 1e-12) - 1.0)
 
 
 def curve_list():
@@ -254,6 +256,7 @@ def plot(maps, use_wall, png, table_path):
                     marker=".", lw=1.3, label=label)
         ax.set_xscale("log", base=2)
         ax.set_yscale("log", base=2)
+        ax.set_ylim(0.4, 16.0)  # the measured curves, not the ideal line, set the scale
         ax.set_xlabel("ranks (one core each)")
         ax.set_ylabel("speed-up over one process")
         ax.set_title(f"{TITLES[scene]} {cmap.width}x{cmap.height}: serial "
@@ -339,6 +342,54 @@ def check(maps, use_wall):
             print(f"  -np 2 {kind}: {two:.3f} s, ratio np1/np2 {one / two:.2f}")
 
 
+# The loopback-only Open MPI environment of the project's MPI tests (SCALEOUT_NOTES §3.5).
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMPI_MCA_btl": "self,vader",
+           "OMPI_MCA_btl_vader_single_copy_mechanism": "none",
+           "OMPI_MCA_oob_tcp_if_include": "lo"}
+
+
+def runs(maps, patchlight, repeat):
+    """Real wall times against the prediction: one process with one thread, mpirun -np 1 and
+    -np 2 (interleaved, dynamic), `repeat` interleaved rounds, medians."""
+    import time
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from teapot_grid import grid_scene
+    env = dict(os.environ, **MPI_ENV)
+    with tempfile.TemporaryDirectory() as tmp:
+        grid = os.path.join(tmp, "grid.json")
+        with open(grid, "w") as f:
+            json.dump(grid_scene(40, 25), f)
+        configs = [("serial", [], []), ("np1", ["mpirun", "-np", "1"], []),
+                   ("np2 interleaved", ["mpirun", "-np", "2"], ["--mpi-tiles", "interleaved"]),
+                   ("np2 dynamic", ["mpirun", "-np", "2"], ["--mpi-tiles", "dynamic"])]
+        for scene, source in (("teapot", "builtin:teapot"), ("grid", grid)):
+            cmap = CostMap(os.path.join(maps, f"{scene}.t32"))
+            predicted = {"serial": cmap.serial(),
+                         "np1": frame_time(cmap, 1, "interleaved")[0],
+                         "np2 interleaved": frame_time(cmap, 2, "interleaved")[0],
+                         "np2 dynamic": frame_time(cmap, 2, "dynamic")[0]}
+            walls = {name: [] for name, _, _ in configs}
+            for _ in range(repeat):
+                for name, launcher, extra in configs:
+                    cmd = launcher + [patchlight, "render", source, "-o",
+                                      os.path.join(tmp, "out.png"), "--threads", "1"] + extra
+                    start = time.perf_counter()
+                    done = subprocess.run(cmd, capture_output=True, text=True, env=env)
+                    walls[name].append(time.perf_counter() - start)
+                    if done.returncode != 0:
+                        sys.exit(f"scaling_sim: {' '.join(cmd)} failed:\n{done.stderr}")
+            print(f"\n{scene} (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
+            print("| run | predicted s | measured s (median of "
+                  f"{repeat}) | predicted / serial | measured / serial |")
+            print("|---|---|---|---|---|")
+            serial = statistics.median(walls["serial"])
+            for name, _, _ in configs:
+                m = statistics.median(walls[name])
+                print(f"| {name} | {predicted[name]:.2f} | {m:.2f} | "
+                      f"{predicted[name] / predicted['serial']:.2f} | {m / serial:.2f} |")
+
+
 def measure(tile_costs, maps, repeat):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from teapot_grid import grid_scene
@@ -360,10 +411,11 @@ def main():
     # The model's two network constants can be another machine's or cluster's.
     global REQUEST_LATENCY, GATHER_BANDWIDTH
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("command", choices=["measure", "plot", "check"])
+    parser.add_argument("command", choices=["measure", "plot", "check", "runs"])
     parser.add_argument("--maps", required=True, help="folder of the cost maps")
     parser.add_argument("--tile-costs", default="build/rel/bench/patchlight_tile_costs")
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--patchlight", default="build/rel/patchlight", help="(runs)")
+    parser.add_argument("--repeat", type=int, default=3, help="repetitions (measure, runs)")
     parser.add_argument("--png", help="the figure (plot)")
     parser.add_argument("--table", help="the tables as Markdown (plot)")
     parser.add_argument("--wall", action="store_true",
@@ -378,6 +430,8 @@ def main():
         measure(args.tile_costs, args.maps, args.repeat)
     elif args.command == "plot":
         plot(args.maps, args.wall, args.png, args.table)
+    elif args.command == "runs":
+        runs(args.maps, args.patchlight, args.repeat)
     else:
         check(args.maps, args.wall)
 
