@@ -29,11 +29,12 @@ core). N ranks render one frame as patchlight's MPI mode does (samples/render_sh
       dynamic      each rank takes the next tile from a counter on rank 0: rank 0's own thread
                    directly, the others by a round trip of --request-latency seconds (one int
                    each way) through rank 0's dispatcher, which serves one request at a time
-                   (--dispatch-service seconds each); a rank waits for its reply before the
+                   (DISPATCH_SERVICE seconds each); a rank waits for its reply before the
                    next tile (no prefetch), and one more round trip finds the counter empty;
   * rank r finishes at done_r = F (+ its dicing) + its tiles' costs (+ its round trips);
   * assembly: rank 0 receives every other rank's tiles in rank order once that rank is done,
-    t = max(t, done_r) + bytes_r/B + a message latency, then pastes them (bytes/copy bandwidth);
+    t = max(t, done_r) + bytes_r/B + a message latency, then pastes them (bytes/copy bandwidth),
+    B = --gather-bandwidth;
     bytes_r = per tile a 20-byte header (index and rectangle, 5 int32) + 16 bytes per pixel
     (RGBA float; AOVs would add 4 bytes per channel per pixel);
   * rank 0 then writes the PNG (measured). The frame's time T(N) is when that ends, plus the

@@ -36,8 +36,9 @@ namespace patchlight {
 
 /// One tile's work (RenderOptions::recordCosts): the wall time of its rasterize, shade and
 /// filter steps in the thread that ran it, and that thread's CPU time over them (on a shared
-/// machine the wall time also holds the time the thread waited for a core); both 0 for a tile
-/// no patch reaches, which is skipped.
+/// machine the wall time also holds the time the thread waited for a core); all 0 for a tile
+/// this render did not compute (no patch reaches it, or RenderOptions::nextTile kept it for
+/// another process).
 struct TileCost {
   double seconds = 0.0;
   double cpuSeconds = 0.0;    ///< 0 where the platform has no per-thread CPU clock

@@ -32,6 +32,16 @@ RenderOptions SmallOptions() {
   return o;
 }
 
+// The stats of the small teapot rendered with the cost map (tiles 0 if the render failed).
+RenderStats CostedRender() {
+  RenderOptions options = SmallOptions();
+  options.recordCosts = true;
+  std::string error;
+  const RenderResult r = Render(Teapot(), options, &error);
+  EXPECT_TRUE(r) << error;
+  return r.stats;
+}
+
 TEST(RenderCosts, OffByDefaultAndChangesNoPixel) {
   const Scene scene = Teapot();
   RenderOptions options = SmallOptions();
@@ -47,12 +57,8 @@ TEST(RenderCosts, OffByDefaultAndChangesNoPixel) {
 }
 
 TEST(RenderCosts, CountsAddUpToTheTotals) {
-  RenderOptions options = SmallOptions();
-  options.recordCosts = true;
-  std::string error;
-  const RenderResult r = Render(Teapot(), options, &error);
-  ASSERT_TRUE(r) << error;
-  const RenderStats& s = r.stats;
+  const RenderStats s = CostedRender();
+  ASSERT_GT(s.tiles, 0);
   ASSERT_EQ(s.tileSize, 16);
   ASSERT_EQ(s.tilesX, (200 + 15) / 16);
   ASSERT_EQ(int(s.tileCosts.size()), s.tiles);
@@ -72,12 +78,8 @@ TEST(RenderCosts, CountsAddUpToTheTotals) {
 }
 
 TEST(RenderCosts, PatchRangesNameTheTilesWithWork) {
-  RenderOptions options = SmallOptions();
-  options.recordCosts = true;
-  std::string error;
-  const RenderResult r = Render(Teapot(), options, &error);
-  ASSERT_TRUE(r) << error;
-  const RenderStats& s = r.stats;
+  const RenderStats s = CostedRender();
+  ASSERT_GT(s.tiles, 0);
   const int tilesY = s.tiles / s.tilesX;
   std::vector<int> reached(s.tileCosts.size(), 0);
   for (const PatchTiles& p : s.patchTiles) {
