@@ -15,3 +15,7 @@ target_compile_definitions(patchlight_bench PRIVATE
   PATCHLIGHT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   PATCHLIGHT_BENCH_CAD_MODULE="$<TARGET_FILE:patchlight_cad>")
 add_dependencies(patchlight_bench patchlight_cad)
+
+# The per-tile cost map behind bench/scaling_sim.py (docs/cluster.md, "Scaling"): CSV out.
+add_executable(patchlight_tile_costs tile_costs.cpp)
+target_link_libraries(patchlight_tile_costs PRIVATE render surfaces shading patchlight_warnings)
