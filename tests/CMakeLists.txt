@@ -162,11 +162,14 @@ add_dependencies(unit_tests patchlight_cad)
 # The render-farm job scripts of samples/cluster: frame chunks and a region grid with its merge,
 # byte for byte against unsplit renders; once under a one-node Slurm on 127.0.0.1 (skipped,
 # exit 77, when its daemons cannot start; one at a time), once under xargs without a scheduler.
-foreach(farm_mode slurm local)
-  add_test(NAME cluster_${farm_mode}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster_farm_test.sh ${farm_mode}
-                   $<TARGET_FILE:patchlight> ${CMAKE_CURRENT_BINARY_DIR}/cluster_${farm_mode})
-  set_tests_properties(cluster_${farm_mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
-                       ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
-endforeach()
-set_tests_properties(cluster_slurm PROPERTIES RESOURCE_LOCK slurm)
+# The script uses python3 to pick free ports and to compare EXRs.
+if(Python3_Interpreter_FOUND)
+  foreach(farm_mode slurm local)
+    add_test(NAME cluster_${farm_mode}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster_farm_test.sh ${farm_mode}
+                     $<TARGET_FILE:patchlight> ${CMAKE_CURRENT_BINARY_DIR}/cluster_${farm_mode})
+    set_tests_properties(cluster_${farm_mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+                         ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
+  endforeach()
+  set_tests_properties(cluster_slurm PROPERTIES RESOURCE_LOCK slurm)
+endif()

@@ -19,17 +19,29 @@ set -euo pipefail
 mode=${1:?mode: slurm or local}
 program=${2:?the patchlight program}
 scratch=${3:?a scratch directory in the build tree}
+# The jobs run in their own directory: the program by its absolute path.
+[[ $program == */* ]] && program=$(cd "$(dirname "$program")" && pwd)/$(basename "$program")
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 cluster=$here/../samples/cluster
-scene=$cluster/turntable.json
+scene=$here/../samples/scenes/turntable_teapot.json
 skip=77
 
 # A small job that still exercises the edges: 97x61 is divided unevenly by the 2x2 grid (tiles
 # of 48 and 49 columns, 30 and 31 rows), and 5 frames in chunks of 2 leave a last chunk of 1.
+# Frames as PNG, tiles and their merge as EXR (data windows), so both writers are held to it.
 # Few processes: each one that writes EXR loads OpenImageIO, which is most of its run time.
 export PL_SIZE=97x61 PL_GRID=2x2 PL_FRAMES=0-4 PL_CHUNK=2 PL_FRAME=3 PL_ARGS="--spp 4"
-frame_files=(frame.0000.exr frame.0001.exr frame.0002.exr frame.0003.exr frame.0004.exr)
+export PL_FRAMES_OUT=frames/frame.####.png
+frame_files=(frame.0000.png frame.0001.png frame.0002.png frame.0003.png frame.0004.png)
 ntiles=4 nchunks=3
+
+# Same bytes, for an EXR with the value of its capDate attribute blanked first: OpenImageIO
+# stamps the time of writing there, the one byte range that differs between two writes of one
+# image (tests/cli_frames_test.py's read() does the blanking). PNG files are compared with cmp.
+same_exr_bytes() {
+  PYTHONPATH=$here python3 -c 'import sys; from cli_frames_test import read
+sys.exit(read(sys.argv[1]) != read(sys.argv[2]))' "$1" "$2"
+}
 
 fail() {
   echo "FAIL: $*" >&2
@@ -58,14 +70,14 @@ if [ "$mode" = slurm ]; then
 fi
 rm -rf "${scratch:?}"/*
 out=$scratch/jobs
-mkdir -p "$out" "$scratch/ref"
+mkdir -p "$out" "$scratch/ref/frames"
 
 # The references, rendered while the daemons start: one process for the whole frame range, one
 # for the whole frame of the tiles.
 "$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAMES" --spp 4 --quiet \
-  -o "$scratch/ref/frame.####.exr" &
+  -o "$scratch/ref/$PL_FRAMES_OUT" &
 ref_frames=$!
-"$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAME-$PL_FRAME" --spp 4 --quiet \
+"$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAME" --spp 4 --quiet \
   -o "$scratch/ref/full.exr" &
 ref_full=$!
 
@@ -84,7 +96,8 @@ ref_frames="" ref_full=""
 diagnose() {
   tail -n 5 "$out"/logs/* 2>/dev/null | sed 's/^/  /' >&2 || true
   if [ "$mode" = slurm ]; then
-    scontrol -o show job 2>/dev/null | grep -o 'JobId=[0-9]* .*JobState=[A-Z_]*' | sed 's/^/  /' >&2
+    scontrol -o show job 2>/dev/null |
+      sed -E 's/^(JobId=[0-9]+) .*(JobName=[^ ]+) .*(JobState=[A-Z_]+) .*/  \1 \2 \3/' >&2
     tail -n 5 "$scratch/slurm/log/"slurm*.log | sed 's/^/  /' >&2
   fi
 }
@@ -111,7 +124,7 @@ run_jobs() {
     # list, or any other state, fails.
     local states expected=$((nchunks + ntiles + 1))
     states=$(scontrol -o show job | grep -E "(ArrayJobId|JobId)=(${jobs//,/|}) " |
-      grep -o 'JobState=[A-Z_]*' | sort | uniq -c | awk '{ print $2 "x" $1 }')
+      grep -o 'JobState=[A-Z_]*' | sort | uniq -c | awk '{ print $2 "x" $1 }' | paste -sd' ')
     [ "$states" = "JobState=COMPLETEDx$expected" ] || {
       diagnose
       fail "job states: $states (expected $nchunks frame chunks, $ntiles tiles and the merge COMPLETED)"
@@ -131,12 +144,12 @@ run_jobs() {
 check_outputs() {
   local f
   for f in "${frame_files[@]}"; do
-    cmp "$scratch/ref/$f" "$out/frames/$f" || fail "frames/$f differs from the serial render"
+    cmp "$scratch/ref/frames/$f" "$out/frames/$f" || fail "frames/$f differs from the serial render"
   done
   [ "$(ls "$out/frames" | wc -l)" -eq ${#frame_files[@]} ] ||
     fail "frames/ holds $(ls "$out/frames" | paste -sd' '), expected ${frame_files[*]}"
   [ "$(ls "$out/tiles" | wc -l)" -eq $ntiles ] || fail "tiles/ holds $(ls "$out/tiles" | wc -l) files"
-  cmp "$scratch/ref/full.exr" "$out/full.exr" || fail "the merged tiles differ from the unsplit render"
+  same_exr_bytes "$scratch/ref/full.exr" "$out/full.exr" || fail "the merged tiles differ from the unsplit render"
 }
 
 run_jobs
@@ -150,13 +163,13 @@ fi
 # A lost frame and a lost tile (as after a node failure): the resubmission renders those two
 # again, leaves every other frame and tile alone (same inode and time), and merges the same image.
 inode() { stat -c '%i %y' "$1"; }
-kept_frame=$(inode "$out/frames/frame.0000.exr")
+kept_frame=$(inode "$out/frames/frame.0000.png")
 kept_tile=$(inode "$out/tiles/tile_0000.exr")
-rm "$out/frames/frame.0003.exr" "$out/tiles/tile_0002.exr" "$out/full.exr"
+rm "$out/frames/frame.0003.png" "$out/tiles/tile_0002.exr" "$out/full.exr"
 run_jobs
 check_outputs
-[ "$(inode "$out/frames/frame.0000.exr")" = "$kept_frame" ] ||
-  fail "frames/frame.0000.exr was written again; only the missing frame should be"
+[ "$(inode "$out/frames/frame.0000.png")" = "$kept_frame" ] ||
+  fail "frames/frame.0000.png was written again; only the missing frame should be"
 [ "$(inode "$out/tiles/tile_0000.exr")" = "$kept_tile" ] ||
   fail "tiles/tile_0000.exr was written again; only the missing tile should be"
 echo "second run: only the lost frame and tile rendered again, same bytes"

@@ -34,12 +34,18 @@ local_slurm_configure() {
   cpus=$(nproc 2>/dev/null || echo 1)
   local user
   user=$(id -un)
+  # The daemons look their host name up; from /etc/hosts that asks no name server.
+  if ! awk -v h="$host" '$1 !~ /^#/ { for (i = 2; i <= NF; i++) if ($i == h) found = 1 }
+                        END { exit !found }' /etc/hosts 2>/dev/null; then
+    echo "local_slurm: host name '$host' is not in /etc/hosts (Slurm would ask a name server)" >&2
+    return 1
+  fi
   # Unix sockets (munge's, and slurmstepd's in the spool directory) hold at most 107 bytes.
   if [ ${#dir} -gt 60 ]; then
     echo "local_slurm: scratch path too long for unix sockets (${#dir} > 60 bytes): $dir" >&2
     return 1
   fi
-  mkdir -p "$dir"/{etc,munge,state,spool,log,run,jobs} || return 1
+  mkdir -p "$dir"/{etc,munge,state,spool,log,run} || return 1
   chmod 700 "$dir/munge"
   local ctld_port slurmd_port
   ctld_port=$(local_slurm_free_port) && slurmd_port=$(local_slurm_free_port) || {

@@ -48,7 +48,7 @@ if [ -s "$out" ]; then
 fi
 
 frame=()
-[ -n "${PL_FRAME:-}" ] && frame=(--frames "$PL_FRAME-$PL_FRAME")
+[ -n "${PL_FRAME:-}" ] && frame=(--frames "$PL_FRAME")
 read -r -a more <<<"${PL_ARGS:-}"
 mkdir -p "$dir"
 exec "${PATCHLIGHT:-patchlight}" render "$PL_SCENE" --size "$size" --region "$region" \

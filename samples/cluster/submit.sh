@@ -3,7 +3,7 @@
 # over a region grid of one big frame, and a merge job that runs once every tile succeeded
 # (--dependency=afterok on the tile array). See README.md in this folder.
 #
-#   submit.sh --scene turntable.json [--out DIR] [--size 3840x2160] [--frames 1-240] [--chunk 8]
+#   submit.sh --scene turntable.json [--out DIR] [--size 3840x2160] [--frames 0-239] [--chunk 8]
 #             [--grid 8x8] [--frame N] [--args "--spp 64 --seed 1"] [--no-frames] [--no-tiles]
 #             [--max-parallel N] [--patchlight PATH] [-- SBATCH-OPTIONS...]
 #
@@ -62,8 +62,10 @@ done
   fail "--frames: expected A-B or A-B:STEP with A <= B, got '$frames'"
 nframes=$(((BASH_REMATCH[2] - BASH_REMATCH[1]) / ${BASH_REMATCH[4]:-1} + 1))
 [[ $chunk =~ ^[1-9][0-9]*$ ]] || fail "--chunk: expected a positive number of frames, got '$chunk'"
-[[ $size =~ ^[1-9][0-9]*x[1-9][0-9]*$ ]] || fail "--size: expected WIDTHxHEIGHT, got '$size'"
-[[ $grid =~ ^([1-9][0-9]*)x([1-9][0-9]*)$ ]] || fail "--grid: expected GXxGY, got '$grid'"
+[[ $size =~ ^([1-9][0-9]*)x([1-9][0-9]*)$ ]] || fail "--size: expected WIDTHxHEIGHT, got '$size'"
+width=${BASH_REMATCH[1]} height=${BASH_REMATCH[2]}
+[[ $grid =~ ^([1-9][0-9]*)x([1-9][0-9]*)$ ]] && ((BASH_REMATCH[1] <= width && BASH_REMATCH[2] <= height)) ||
+  fail "--grid: expected GXxGY with GX <= $width and GY <= $height (one pixel per region at least), got '$grid'"
 ntiles=$((BASH_REMATCH[1] * BASH_REMATCH[2]))
 
 # The jobs run in the output directory, so every path they are given is made absolute here.
