@@ -63,6 +63,7 @@ trap 'exit 143' TERM
 
 mkdir -p "$scratch"
 scratch=$(cd "$scratch" && pwd -P)
+[ "$scratch" != / ] || fail "the scratch directory may not be /"
 if [ "$mode" = slurm ]; then
   # shellcheck source=../samples/cluster/local_slurm.sh
   source "$cluster/local_slurm.sh"
@@ -74,10 +75,11 @@ mkdir -p "$out" "$scratch/ref/frames"
 
 # The references, rendered while the daemons start: one process for the whole frame range, one
 # for the whole frame of the tiles.
-"$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAMES" --spp 4 --quiet \
+read -r -a more <<<"$PL_ARGS"
+"$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAMES" "${more[@]}" --quiet \
   -o "$scratch/ref/$PL_FRAMES_OUT" &
 ref_frames=$!
-"$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAME" --spp 4 --quiet \
+"$program" render "$scene" --size "$PL_SIZE" --frames "$PL_FRAME" "${more[@]}" --quiet \
   -o "$scratch/ref/full.exr" &
 ref_full=$!
 

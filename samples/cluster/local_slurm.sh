@@ -97,7 +97,9 @@ local_slurm_spawn() {
   echo $! >"$dir/run/$name.spawned"
 }
 
-local_slurm_alive() { [ -f "$1/run/$2.spawned" ] && kill -0 "$(cat "$1/run/$2.spawned")" 2>/dev/null; }
+local_slurm_alive() {
+  [ -f "$1/run/$2.spawned" ] && kill -0 "$(cat "$1/run/$2.spawned")" 2>/dev/null
+}
 
 # Prints the last lines of a daemon's logs after a failed start.
 local_slurm_why() {
@@ -172,16 +174,21 @@ local_slurm_start() {
 
 local_slurm_node_idle() { [ "$(sinfo -h -N -o %T 2>/dev/null)" = idle ]; }
 
-# Processes other than this shell holding a file open under DIR: job steps (slurmstepd and
-# the job scripts) that outlived their slurmd. They are found by what they opened, so only
-# processes of this cluster are named.
+# Slurm and munge processes holding a file open under DIR: job steps (slurmstepd) that
+# outlived their slurmd. They are found by what they opened, so only processes of this cluster
+# are named (and never, say, a `tail -f` of its log).
 local_slurm_leftovers() {
-  local dir
+  local dir p
   dir=$(cd "$1" && pwd -P) || return 0
   local_slurm_is_ours "$dir" || return 0
-  find /proc/[0-9]*/fd -maxdepth 1 -lname "$dir/*" 2>/dev/null | cut -d/ -f3 | sort -u |
-    grep -v -x -e "$$" -e "${BASHPID:-$$}"
+  for p in $(find /proc/[0-9]*/fd -maxdepth 1 -lname "$dir/*" 2>/dev/null | cut -d/ -f3 | sort -u); do
+    case "$(cat "/proc/$p/comm" 2>/dev/null)" in slurm* | munge*) echo "$p" ;; esac
+  done
 }
+
+# True if process $2 was started for DIR $1 (its command line names DIR), so a recorded pid
+# that the system has since given to another process is left alone.
+local_slurm_pid_is_ours() { tr '\0' ' ' <"/proc/$2/cmdline" 2>/dev/null | grep -qF -- "$1/"; }
 
 # True for a directory that local_slurm_configure set up: every stop action (cancelling, killing
 # by pid, looking for left-overs) is limited to such a directory.
@@ -208,7 +215,7 @@ local_slurm_stop() {
   for name in slurmd slurmctld munged; do
     [ -f "$dir/run/$name.spawned" ] || continue
     pid=$(cat "$dir/run/$name.spawned")
-    if kill -0 "$pid" 2>/dev/null; then
+    if kill -0 "$pid" 2>/dev/null && local_slurm_pid_is_ours "$dir" "$pid"; then
       kill "$pid" 2>/dev/null
       for ((i = 0; i < 50; i++)); do
         kill -0 "$pid" 2>/dev/null || break
