@@ -13,7 +13,7 @@
 #
 # Parameters (environment; submit.sh sets them): PL_SCENE (required), PL_SIZE (1920x1080),
 # PL_GRID=GXxGY (4x4), PL_TILES_DIR (tiles), PL_FRAME (a frame number of an animated scene; empty:
-# the scene's own camera), PL_ARGS (more render options, split at spaces), PL_THREADS (the CPUs
+# frame 0), PL_ARGS (more render options, split at spaces), PL_THREADS (the CPUs
 # Slurm gave the task), PATCHLIGHT (patchlight). The task number is $SLURM_ARRAY_TASK_ID, or the
 # first argument outside Slurm:
 #   seq 0 15 | xargs -P 4 -n 1 bash render_tiles.sbatch
