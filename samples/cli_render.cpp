@@ -6,6 +6,7 @@
 // are framed from a three-quarter view above; without lights a key and a fill light are placed
 // relative to that camera.
 #include "samples/cli.h"
+#include "samples/cli_cad_colors.h"
 #include "samples/cli_frames.h"
 #include "samples/cli_model.h"
 #include "samples/cli_region.h"
@@ -67,9 +68,9 @@ struct RenderArgs {
   bool quiet = false;
   std::string aovs;
   std::optional<int> bits;
-  std::string region;
   std::string frames;  // --frames A-B[:STEP]; empty: frame 0 to the output as named
   bool skipExisting = false;
+  std::string region;  // --region X0,Y0,X1,Y1; empty: the whole frame
 };
 
 // The flags of RenderOptions' fields.
@@ -159,14 +160,14 @@ std::optional<SceneFile> ReadInput(const std::string& input, std::string* error)
 // Loads every object's model (--scheme, if given, over each object's own); `inputs` gains the
 // files read, which the image must not overwrite.
 bool LoadSurfaces(const SceneFile& file, const std::string& scheme,
-                  std::vector<std::shared_ptr<const PatchSet>>* surfaces,
-                  std::vector<std::string>* inputs, std::string* error) {
+                  std::vector<LoadedModel>* models, std::vector<std::string>* inputs,
+                  std::string* error) {
   for (const ObjectDesc& desc : file.objects) {
     const ModelArgs modelArgs{.model = desc.model, .scheme = scheme.empty() ? desc.scheme : scheme};
     LoadedModel model = LoadModelFromArgs(modelArgs, error);
     if (!model.surface) return false;
     if (!IsBuiltinName(desc.model)) inputs->push_back(desc.model);
-    surfaces->push_back(model.surface);
+    models->push_back(std::move(model));
   }
   return true;
 }
@@ -276,6 +277,7 @@ struct FrameInputs {
   const RenderSettings& commandLine;
   std::span<const std::shared_ptr<const PatchSet>> surfaces;
   const std::vector<std::string>& inputs;  // files the image must not overwrite
+  const SceneFile& scene;  // `file` split by CAD colour, one object per surface: what is resolved
 };
 
 // One frame, resolved and checked: what it renders and how it is written.
@@ -291,14 +293,13 @@ bool PrepareFrame(const FrameInputs& in, const FrameJob& job, PreparedFrame* fra
                   std::string* error) {
   frame->job = job;
   frame->render =
-      ResolveFrame(in.file, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
-  if (!frame->render) return false;
+      ResolveFrame(in.scene, in.args.model.model, in.commandLine, in.surfaces, job.frame, error);
+  if (!frame->render || !CheckLookAt(frame->render->scene.camera, in.args.up, error)) return false;
   if (!in.args.region.empty() &&
       !ParseRegion(in.args.region, &frame->render->options.region.emplace(), error)) {
     *error = "--region: " + *error;
     return false;
   }
-  if (!CheckLookAt(frame->render->scene.camera, in.args.up, error)) return false;
   for (const std::string& input : in.inputs)
     if (SamePath(job.output, input)) {
       *error = job.output + ": refusing to write the image over an input file";
@@ -350,15 +351,17 @@ int RunRender(const RenderArgs& args) {
   RenderSettings settings = file->settings;
   settings.Overlay(*commandLine);
 
-  // 2. The models, once for every frame.
-  std::vector<std::shared_ptr<const PatchSet>> surfaces;
+  // 2. The models, once for every frame; CAD files with coloured faces become one object per
+  // colour (samples/cli_cad_colors.h).
+  std::vector<LoadedModel> models;
   std::vector<std::string> inputs{input};
-  if (!LoadSurfaces(*file, args.model.scheme, &surfaces, &inputs, &error)) return Fail(error);
+  if (!LoadSurfaces(*file, args.model.scheme, &models, &inputs, &error)) return Fail(error);
+  const CadColoredScene colored = ApplyCadColors(settings, *file, models);
 
   // 3. Each frame's output ('#' runs are the frame number only with --frames). A driver that
   // shares the frames among processes splits `jobs`: each job is PrepareFrame'd and rendered
   // on its own.
-  const FrameInputs frameInputs{args, *file, *commandLine, surfaces, inputs};
+  const FrameInputs frameInputs{args, *file, *commandLine, colored.surfaces, inputs, colored.file};
   const std::string output = settings.output.value_or(DefaultOutput(input));
   std::vector<FrameJob> jobs{{0, output}};
   if (!args.frames.empty() && !FrameJobs(frames, output, &jobs, &error)) return Fail(error);
@@ -420,7 +423,8 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--ambient", args->ambient, "Ambient light R,G,B (default 1,1,1)");
   cmd->add_option("--material", args->material,
                   "Material: a preset (" + JoinNames(MaterialPresetNames()) +
-                      ") or ka,kd,ks,n (default plastic)");
+                      ") or ka,kd,ks,n (default plastic; a CAD file's own colours colour it "
+                      "only when no material is given)");
   cmd->add_flag("--flip-normals", args->flipNormals,
                 "Reverse the model's orientation (N -> -N), e.g. for Newell's teacup");
   cmd->add_option(
@@ -471,6 +475,13 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--bits", args->bits,
                   "Bits per channel of .png and .tif: 8 or 16 (default 8; .exr is float)")
       ->check(CLI::IsMember(std::vector<int>{8, 16}));
+  cmd->add_option("--frames", args->frames,
+                  "Frames A-B[:STEP] (or one frame A) of the scene's camera animation, each to "
+                  "the output with its runs of '#' replaced by the zero-padded frame number "
+                  "(e.g. -o turn.####.png); the jitter seed mixes in the frame, frame 0 keeps it");
+  cmd->add_flag("--skip-existing", args->skipExisting,
+                "Skip frames whose output file exists (outputs are written atomically, so an "
+                "existing one is complete)");
   cmd->add_option("--region", args->region,
                   "Render only the pixels x in [X0,X1), y in [Y0,Y1) of the frame: X0,Y0,X1,Y1 "
                   "(pbrt-v4's pixel bounds). The pixels equal the whole render's bit for bit; "
@@ -479,13 +490,6 @@ CommandRunner AddRenderCommand(CLI::App& app) {
                   "'patchlight merge' or, for EXR, oiiotool --paste (docs/outputs.md). Depth "
                   "mode, and error mode without --max-error, still compute every tile for the "
                   "frame's value range");
-  cmd->add_option("--frames", args->frames,
-                  "Frames A-B[:STEP] (or one frame A) of the scene's camera animation, each to "
-                  "the output with its runs of '#' replaced by the zero-padded frame number "
-                  "(e.g. -o turn.####.png); the jitter seed mixes in the frame, frame 0 keeps it");
-  cmd->add_flag("--skip-existing", args->skipExisting,
-                "Skip frames whose output file exists (outputs are written atomically, so an "
-                "existing one is complete)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->footer(
       "Limits: image sides <= " + std::to_string(kMaxImageSide) +

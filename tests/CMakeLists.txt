@@ -40,6 +40,7 @@ target_sources(unit_tests PRIVATE
   exact_hits_test.cpp
   image_io_test.cpp
   aov_test.cpp
+  region_test.cpp  # render --region, region files, their assembly
 )
 
 # Golden images.
@@ -101,6 +102,13 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:patchlight>)
   set_tests_properties(bad_inputs PROPERTIES
                        ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
+  # Regions through the program: render --region splits merged (patchlight merge, oiiotool)
+  # equal the whole render, PNG byte for byte, EXR in every channel.
+  add_test(NAME cli_region
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_region_test.py
+                   $<TARGET_FILE:patchlight>)
+  set_tests_properties(cli_region PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
   # Trims through the program: eval's in_domain column and info's trim summary.
   add_test(NAME cli_trim
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_trim_test.py
@@ -148,17 +156,24 @@ target_compile_definitions(unit_tests PRIVATE
 add_dependencies(unit_tests patchlight patchlight_oiio)
 # CAD files through the OpenCASCADE module, held against OpenCASCADE itself: the test
 # links the toolkits directly for its oracle (evaluation and BRepClass_FaceClassifier); the
-# program never does. The half-angle axis map of converted circular axes.
+# program never does. The half-angle axis map of converted circular axes. XDE (names, colours,
+# assemblies) read directly for cad_xde_test, and primitives for the assembly writer below.
 find_package(OCCT 7.6 REQUIRED COMPONENTS
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP)
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP
+  TKIGES TKPrim TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
+  cad_xde_test.cpp
   trim_map_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE OCCT::OCCT)
 target_compile_definitions(unit_tests PRIVATE
   PATCHLIGHT_TEST_CAD_MODULE="$<TARGET_FILE:patchlight_cad>")
 add_dependencies(unit_tests patchlight_cad)
+# The assembly test files (tests/data/cad/linkage.step, .igs), written by OpenCASCADE's XDE
+# writers; built on request only: `cmake --build build --target make_cad_assembly`.
+add_executable(make_cad_assembly EXCLUDE_FROM_ALL tools/make_cad_assembly.cpp)
+target_link_libraries(make_cad_assembly PRIVATE OCCT::OCCT)
 # The render-farm job scripts of samples/cluster: frame chunks and a region grid with its merge,
 # byte for byte against unsplit renders; once under a one-node Slurm on 127.0.0.1 (skipped,
 # exit 77, when its daemons cannot start; one at a time), once under xargs without a scheduler.
