@@ -38,7 +38,7 @@ core). N ranks render one frame as patchlight's MPI mode does (samples/render_sh
     bytes_r = per tile a 20-byte header (index and rectangle, 5 int32) + 16 bytes per pixel
     (RGBA float; AOVs would add 4 bytes per channel per pixel);
   * rank 0 then writes the PNG (measured). The frame's time T(N) is when that ends, plus the
-    launcher's own start and stop (mpirun's wall minus MPI_Init, §3.2 of SCALEOUT_NOTES).
+    launcher's own start and stop (mpirun's wall minus MPI_Init, measured here by a probe: MPI_Init and 20 gathers of 1 MiB per rank).
 
 Speed-up S(N) = T_serial / T(N), where T_serial is one process without MPI on one core (start,
 load, set-up, dice, every tile, write); efficiency S(N)/N. The same tiles and margins are
@@ -65,12 +65,12 @@ import tempfile
 # Measured on this machine (2 cores of an AMD EPYC, Zen 5, shared with other work), in seconds
 # or bytes per second; see docs/cluster.md "Scaling" for how.
 PROCESS_START = 0.06  # `patchlight --version`, median of 7: exec and dynamic linking
-MPI_START = 0.22  # SCALEOUT_NOTES §3.2: the largest MPI_Init at 2 ranks (223 ms)
-LAUNCHER = 0.38  # §3.2: mpirun's wall at 1 rank (0.60 s) minus its MPI_Init (0.22 s)
+MPI_START = 0.22  # the probe (see LAUNCHER's docstring): the largest MPI_Init at 2 ranks (223 ms)
+LAUNCHER = 0.38  # the probe: mpirun's wall at 1 rank (0.60 s) minus its MPI_Init (0.22 s)
 REQUEST_LATENCY = 250e-6  # bench/mpi_pingpong.c, Iprobe + 50 us sleep dispatcher: median trip
 BLOCKING_LATENCY = 1e-6  # bench/mpi_pingpong.c with a blocking receive: median trip 0.9 us
 DISPATCH_SERVICE = 1e-6  # the dispatcher's busy time per request: one receive and one send
-GATHER_BANDWIDTH = 1048576 / 1.6e-3  # §3.2: 1 MiB per rank gathered in 1.6 ms at 2 ranks
+GATHER_BANDWIDTH = 1048576 / 1.6e-3  # the probe: 1 MiB per rank gathered in 1.6 ms at 2 ranks
 MESSAGE_LATENCY = 1e-6  # one message's start-up, as the blocking round trip halved, rounded up
 COPY_BANDWIDTH = 2.2e9  # pasting into the image: numpy copy of a 1920x1080 RGBA float image
 TILE_HEADER = 20  # bytes: tile index, x0, y0, x1, y1 as int32
@@ -343,7 +343,7 @@ def check(maps, use_wall):
             print(f"  -np 2 {kind}: {two:.3f} s, ratio np1/np2 {one / two:.2f}")
 
 
-# The loopback-only Open MPI environment of the project's MPI tests (SCALEOUT_NOTES §3.5).
+# The loopback-only Open MPI environment of the project's MPI tests (tests/mpi/CMakeLists.txt).
 MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMPI_MCA_btl": "self,vader",
            "OMPI_MCA_btl_vader_single_copy_mechanism": "none",
