@@ -141,7 +141,7 @@ add_dependencies(unit_tests patchlight patchlight_oiio)
 # links the toolkits directly for its oracle (evaluation and BRepClass_FaceClassifier); the
 # program never does. The half-angle axis map of converted circular axes.
 find_package(OCCT 7.6 REQUIRED COMPONENTS
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP)
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
   trim_map_test.cpp

@@ -3,9 +3,10 @@
 // domain against BRepClass_FaceClassifier. The test links OpenCASCADE directly (only the
 // program must not).
 //
-// Tolerances: positions within 1e-9 × the model's diagonal, normals within 1e-8 rad (where the
-// surface's normal is defined: |dS/dU × dS/dV| ≥ 1e-6 |dS/dU||dS/dV|), classification exact for
-// points the classifier does not call ON at 1e-7 of the face's UV diagonal.
+// Tolerances: positions and first derivatives (per unit of the patch's own s, t) within
+// 1e-9 × the model's diagonal, normals within 1e-8 rad (where the surface's normal is defined:
+// |dS/dU × dS/dV| ≥ 1e-6 |dS/dU||dS/dV|), classification exact at every point farther than
+// 1e-7 of the face's UV diagonal from its boundary.
 #include "surfaces/cad_reader.h"
 
 #include "surfaces/bezier_patch.h"
@@ -15,10 +16,13 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Geom2dAPI_ProjectPointOnCurve.hxx>
+#include <Geom2d_Curve.hxx>
 #include <Geom_Surface.hxx>
 #include <STEPControl_Reader.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <gp_Vec.hxx>
 
@@ -28,6 +32,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -78,6 +83,7 @@ glm::dvec3 G(const gp_XYZ& v) {
 
 struct Oracle {
   glm::dvec3 P{0.0}, N{0.0};
+  glm::dvec3 dPdU{0.0}, dPdV{0.0};  // native first derivatives (D1), located
   bool normalDefined = false;
 };
 
@@ -96,6 +102,8 @@ Oracle Evaluate(const TopoDS_Face& face, glm::dvec2 uv) {
   const gp_Vec n = du.Crossed(dv);
   Oracle o;
   o.P = G(p.XYZ());
+  o.dPdU = G(du.XYZ());
+  o.dPdV = G(dv.XYZ());
   o.normalDefined = n.Magnitude() >= 1e-6 * du.Magnitude() * dv.Magnitude() && n.Magnitude() > 0;
   if (o.normalDefined)
     o.N = G(n.XYZ()) / n.Magnitude() * (face.Orientation() == TopAbs_REVERSED ? -1.0 : 1.0);
@@ -106,8 +114,18 @@ double Angle(glm::dvec3 a, glm::dvec3 b) {
   return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
-// Every patch at `n` random (s,t) against OpenCASCADE; returns the worst position error
-// (relative to the diagonal) and normal angle.
+// Every patch at `n` random (s,t) of its face's trimmed domain (points the face's trims cut
+// away are drawn again) against OpenCASCADE at the mapped (U,V): positions, normals and first
+// derivatives.
+//
+// Derivatives: the patch is B(s,t) = S(U(s), V(t)) with the separable AxisMap of the patch, so
+// by the chain rule dB/ds = dS/dU · U'(s) and dB/dt = dS/dV · V'(t), with OpenCASCADE's D1 for
+// dS/dU, dS/dV and AxisMap::Derivative for U', V' (a REVERSED face's patch is mirrored in s
+// and its map reversed, so the rule holds unchanged). A derivative is a length per unit of s:
+// it is the degree times differences of control points, each carrying the position error, so
+// its error is bounded like a position's, relative to the model's diagonal: 1e-9 (measured
+// ≈ 1e-14). The error relative to the derivative's own length is printed, not asserted: at a
+// pole dS/dU vanishes and any relative error is rounding over zero.
 void CheckAgainstOcct(const char* name, int n) {
   const CadModel m = Read(name);
   ASSERT_TRUE(m.surface);
@@ -119,33 +137,54 @@ void CheckAgainstOcct(const char* name, int n) {
   const double diag = glm::length(m.bounds.Diagonal());
   std::mt19937_64 rng(14);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double worstP = 0.0, worstN = 0.0;
-  int normals = 0;
+  double worstP = 0.0, worstN = 0.0, worstD = 0.0, worstRelD = 0.0;
+  int normals = 0, points = 0;
+  std::vector<int> perFace(m.faces.size(), 0);
   for (int p = 0; p < m.surface->NumPatches(); ++p) {
     const CadFaceSummary& f = m.faces[m.patchFace[p]];
     const PatchTrim* trim = m.surface->Trim(p);
     ASSERT_NE(trim, nullptr);
-    for (int k = 0; k < n; ++k) {
+    for (int k = 0, tries = 0; k < n && tries < 20 * n; ++tries) {
       const glm::dvec2 st(unit(rng), unit(rng));
+      if (!trim->Contains(st)) continue;
+      ++k;
+      ++points;
+      ++perFace[m.patchFace[p]];
       const SurfaceSample b = m.surface->EvaluateOne(p, st);
       const Oracle o = Evaluate(faces[f.index], trim->faceFromPatch.Apply(st));
+      const std::string where = std::string(name) + " patch " + std::to_string(p) + " (face " +
+                                std::to_string(f.index) + ", " + f.surfaceType +
+                                (f.reversed ? ", reversed" : "") + ") at (" + std::to_string(st.x) +
+                                ", " + std::to_string(st.y) + ")";
       const double dp = glm::length(b.P - o.P) / diag;
       worstP = std::max(worstP, dp);
-      EXPECT_LE(dp, 1e-9) << name << " patch " << p << " (face " << f.index << ", " << f.surfaceType
-                          << ") at (" << st.x << ", " << st.y << ")";
+      EXPECT_LE(dp, 1e-9) << where;
+      const glm::dvec2 chain = trim->faceFromPatch.Derivative(st);
+      const glm::dvec3 wantU = o.dPdU * chain.x, wantV = o.dPdV * chain.y;
+      const double du = glm::length(b.dPdu - wantU) / diag, dv = glm::length(b.dPdv - wantV) / diag;
+      worstD = std::max({worstD, du, dv});
+      EXPECT_LE(du, 1e-9) << where << ": dP/ds";
+      EXPECT_LE(dv, 1e-9) << where << ": dP/dt";
+      if (glm::length(wantU) > 1e-6 * diag)
+        worstRelD = std::max(worstRelD, du * diag / glm::length(wantU));
+      if (glm::length(wantV) > 1e-6 * diag)
+        worstRelD = std::max(worstRelD, dv * diag / glm::length(wantV));
       if (o.normalDefined && b.normalDefined) {
         const double a = Angle(b.N, o.N);
         worstN = std::max(worstN, a);
         ++normals;
-        EXPECT_LE(a, 1e-8) << name << " patch " << p << " (face " << f.index << ", "
-                           << f.surfaceType << (f.reversed ? ", reversed" : "") << ") at (" << st.x
-                           << ", " << st.y << ")";
+        EXPECT_LE(a, 1e-8) << where;
       }
     }
   }
-  EXPECT_GT(normals, m.surface->NumPatches() * n / 2);
-  std::printf("%s: %d patches, worst position error %.2e of the diagonal, normal %.2e rad\n", name,
-              m.surface->NumPatches(), worstP, worstN);
+  // Every face was sampled inside its trims, and most samples had a normal to compare.
+  for (size_t f = 0; f < m.faces.size(); ++f)
+    EXPECT_GT(perFace[f], 0) << name << " face " << m.faces[f].index << " never sampled";
+  EXPECT_GT(normals, points / 2);
+  std::printf(
+      "%s: %d patches, %d points in the trims, worst position error %.2e of the diagonal, "
+      "derivative %.2e of the diagonal (%.2e of its length), normal %.2e rad\n",
+      name, m.surface->NumPatches(), points, worstP, worstD, worstRelD, worstN);
 }
 
 TEST(CadReader, ScrewStepMatchesOpenCascade) {
@@ -155,34 +194,79 @@ TEST(CadReader, BottleBrepMatchesOpenCascade) {
   CheckAgainstOcct("bottle.brep", 100);
 }
 
-// Random (U,V) of every face's bounds: patchlight's exact trim test against OpenCASCADE's
-// classifier wherever that one is sure (not ON at 1e-7 of the UV diagonal).
+// Distance in (U,V) from uv to the face's boundary: the nearest point of every edge's pcurve
+// (its ends, and the feet of perpendiculars by Geom2dAPI_ProjectPointOnCurve). A seam edge
+// occurs twice in the face's edges, once per pcurve, so both copies are measured.
+double BoundaryDistance(const TopoDS_Face& fwd, glm::dvec2 uv) {
+  const gp_Pnt2d q(uv.x, uv.y);
+  double best = std::numeric_limits<double>::infinity();
+  for (TopExp_Explorer x(fwd, TopAbs_EDGE); x.More(); x.Next()) {
+    double first = 0.0, last = 0.0;
+    const Handle(Geom2d_Curve) c =
+        BRep_Tool::CurveOnSurface(TopoDS::Edge(x.Current()), fwd, first, last);
+    if (c.IsNull()) continue;
+    best = std::min({best, q.Distance(c->Value(first)), q.Distance(c->Value(last))});
+    Geom2dAPI_ProjectPointOnCurve feet(q, c, first, last);
+    for (int k = 1; k <= feet.NbPoints(); ++k) best = std::min(best, feet.Distance(k));
+  }
+  return best;
+}
+
+// Random (U,V) of every face's bounds, and near its boundary, farther than 1e-7 of the face's UV
+// diagonal from its boundary (the distance measured independently, above): patchlight's exact trim
+// test and OpenCASCADE's classifier (at that tolerance) must both be sure, and agree, at every one.
 void CheckClassification(const char* name, int n) {
   const CadModel m = Read(name);
   ASSERT_TRUE(m.surface);
   const std::vector<TopoDS_Face> faces = OcctFaces(Part(name));
+  ASSERT_EQ(m.faces.size(), faces.size());  // every face of the part is classified
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  int tested = 0, inside = 0;
+  int tested = 0, inside = 0, near = 0;
   for (const CadFaceSummary& f : m.faces) {
     const TrimDomain& domain = *m.surface->Trim(f.firstPatch)->domain;
     const TopoDS_Face fwd = TopoDS::Face(faces[f.index].Oriented(TopAbs_FORWARD));
     const glm::dvec2 lo = f.domain.min, size = f.domain.max - f.domain.min;
     const double tol = 1e-7 * glm::length(size);
+    std::vector<TopoDS_Edge> edges;
+    for (TopExp_Explorer x(fwd, TopAbs_EDGE); x.More(); x.Next())
+      edges.push_back(TopoDS::Edge(x.Current()));
     for (int k = 0; k < n; ++k) {
-      const glm::dvec2 uv = lo + size * glm::dvec2(unit(rng), unit(rng));
+      glm::dvec2 uv = lo + size * glm::dvec2(unit(rng), unit(rng));
+      // A third of the points near the boundary, where a trim test goes wrong if it does:
+      // off a random point of a random pcurve, across it, by 10^-6.5 … 10^-3 of the diagonal.
+      if (k % 3 == 0 && !edges.empty()) {
+        double first = 0.0, last = 0.0;
+        const Handle(Geom2d_Curve) c =
+            BRep_Tool::CurveOnSurface(edges[rng() % edges.size()], fwd, first, last);
+        gp_Pnt2d on;
+        gp_Vec2d d;
+        c->D1(first + (last - first) * unit(rng), on, d);
+        if (d.Magnitude() > 0) {
+          const double off = std::pow(10.0, -6.5 + 3.5 * unit(rng)) * glm::length(size);
+          const glm::dvec2 across = glm::dvec2(-d.Y(), d.X()) / d.Magnitude();
+          uv = glm::dvec2(on.X(), on.Y()) + (unit(rng) < 0.5 ? off : -off) * across;
+        }
+      }
+      if (BoundaryDistance(fwd, uv) <= tol) {
+        ++near;
+        continue;
+      }
       BRepClass_FaceClassifier c(fwd, gp_Pnt2d(uv.x, uv.y), tol);
-      if (c.State() == TopAbs_ON) continue;
       ++tested;
       inside += c.State() == TopAbs_IN;
-      EXPECT_EQ(domain.Contains(uv), c.State() == TopAbs_IN)
-          << name << " face " << f.index << " (" << f.surfaceType << ") at (" << uv.x << ", "
-          << uv.y << ")";
+      const std::string where = std::string(name) + " face " + std::to_string(f.index) + " (" +
+                                f.surfaceType + ") at (" + std::to_string(uv.x) + ", " +
+                                std::to_string(uv.y) + ")";
+      EXPECT_NE(c.State(), TopAbs_ON) << where;
+      EXPECT_EQ(domain.Contains(uv), c.State() == TopAbs_IN) << where;
     }
   }
   // Both answers occur, so the test can fail either way.
   EXPECT_GT(inside, tested / 10);
   EXPECT_LT(inside, tested);
+  std::printf("%s: %d points classified (%d inside), %d within 1e-7 of the boundary skipped\n",
+              name, tested, inside, near);
 }
 
 TEST(CadReader, ScrewTrimsAgreeWithOpenCascadeClassifier) {
