@@ -144,6 +144,7 @@ find_package(OCCT 7.6 REQUIRED COMPONENTS
   TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
+  cad_render_test.cpp
   trim_map_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE OCCT::OCCT)
