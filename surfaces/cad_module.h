@@ -38,7 +38,7 @@
 namespace patchlight {
 
 /// Bumped whenever CadModule or the types it passes change.
-inline constexpr int kCadModuleVersion = 1;
+inline constexpr int kCadModuleVersion = 2;
 /// The module's file name.
 inline constexpr const char* kCadModuleFile = "patchlight_cad.so";
 /// Its one exported symbol: extern "C" CadModule* patchlight_cad_module(int* version).
@@ -72,6 +72,10 @@ struct CadTrimEdge {
   double t0 = 0.0, t1 = 1.0;  ///< t0 > t1 walks it backwards (a reversed edge)
   bool seam = false;          ///< the edge lies on the face's seam (occurs twice in the wire)
   bool degenerated = false;   ///< a pole: no 3-D curve, an iso-line in (U,V)
+  /// How far in (U,V) the next edge of the loop may start from this one's end and still meet
+  /// it: twice the tolerance of their shared vertex (each pcurve end lies within it of the
+  /// vertex) mapped to (U,V) through the surface there; 0 where it is not known.
+  double endTolerance = 0.0;
 };
 
 /// One wire of a face.

@@ -51,18 +51,27 @@ const AxisMap* FindSpan(const std::vector<CadSpanMap>& spans, double k0, double 
   return nullptr;
 }
 
-// One loop's curves in order, joints closed exactly where they are within the joint tolerance.
+// One loop's curves in order, joints closed exactly where they are within the joint tolerance:
+// the larger of kCadJointTolerance of the face's (U,V) diagonal and the edge's own end
+// tolerance (its vertex's tolerance in (U,V), from the module).
 bool LoopCurves(const CadTrimLoop& loop, double scale, std::vector<TrimCurve>& curves,
                 double& maxGap, std::string& why) {
+  std::vector<double> jointTolerance;  // per curve, at its end
   for (size_t e = 0; e < loop.edges.size(); ++e) {
     const CadTrimEdge& edge = loop.edges[e];
     if (std::string c = CheckTrimBSpline(edge.curve); !c.empty()) {
       why = "edge " + std::to_string(e + 1) + "'s curve: " + c;
       return false;
     }
-    if (!(edge.t0 != edge.t1)) continue;  // an edge of no extent in the face adds nothing
-    for (TrimCurve& c : TrimBSplineToBezier(edge.curve, edge.t0, edge.t1))
-      curves.push_back(std::move(c));
+    // An edge of no extent in the face adds no curve, but its vertex still joins the others.
+    if (edge.t0 != edge.t1) {
+      for (TrimCurve& c : TrimBSplineToBezier(edge.curve, edge.t0, edge.t1)) {
+        curves.push_back(std::move(c));
+        jointTolerance.push_back(0.0);
+      }
+    }
+    if (!jointTolerance.empty())
+      jointTolerance.back() = std::max(jointTolerance.back(), edge.endTolerance);
   }
   if (curves.empty()) {
     why = "a loop of no extent";
@@ -71,13 +80,14 @@ bool LoopCurves(const CadTrimLoop& loop, double scale, std::vector<TrimCurve>& c
   for (size_t k = 0; k < curves.size(); ++k) {
     TrimCurve& next = curves[(k + 1) % curves.size()];
     const glm::dvec2 end = curves[k].End();
-    const double gap = glm::length(next.Start() - end) / scale;
-    if (!(gap <= kCadJointTolerance)) {
+    const double gap = glm::length(next.Start() - end);
+    if (!(gap <= std::max(kCadJointTolerance * scale, jointTolerance[k]))) {
       why = "loop does not close: a curve ends at (" + Num(end.x) + ", " + Num(end.y) +
-            ") but the next starts at (" + Num(next.Start().x) + ", " + Num(next.Start().y) + ")";
+            ") but the next starts at (" + Num(next.Start().x) + ", " + Num(next.Start().y) +
+            "), " + Num(gap) + " apart in (U,V)";
       return false;
     }
-    maxGap = std::max(maxGap, gap);
+    maxGap = std::max(maxGap, gap / scale);
     next.SetStart(end);
   }
   return true;

@@ -24,9 +24,10 @@
 
 namespace patchlight {
 
-/// Joints of a face's loop farther apart than this (relative to the face's UV diagonal) make
-/// the face fail; nearer ones are closed exactly (OpenCASCADE's pcurves meet within the edge
-/// tolerance, not bit for bit).
+/// Joints of a face's loop within this of each other (relative to the face's UV diagonal), or
+/// within their vertex's tolerance mapped to (U,V) (CadTrimEdge::endTolerance), are closed
+/// exactly (OpenCASCADE's pcurves meet within the vertex tolerance, not bit for bit); joints
+/// farther apart make the face fail.
 inline constexpr double kCadJointTolerance = 1e-6;
 
 /// What one converted face became.

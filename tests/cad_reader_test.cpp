@@ -15,6 +15,7 @@
 #include <BRepClass_FaceClassifier.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
+#include <BRep_TVertex.hxx>
 #include <BRep_Tool.hxx>
 #include <Geom2dAPI_ProjectPointOnCurve.hxx>
 #include <Geom2d_Curve.hxx>
@@ -193,6 +194,9 @@ TEST(CadReader, ScrewStepMatchesOpenCascade) {
 TEST(CadReader, BottleBrepMatchesOpenCascade) {
   CheckAgainstOcct("bottle.brep", 100);
 }
+TEST(CadReader, HammerFaceMatchesOpenCascade) {
+  CheckAgainstOcct("hammer_face21.brep", 200);
+}
 
 // Distance in (U,V) from uv to the face's boundary: the nearest point of every edge's pcurve
 // (its ends, and the feet of perpendiculars by Geom2dAPI_ProjectPointOnCurve). A seam edge
@@ -274,6 +278,33 @@ TEST(CadReader, ScrewTrimsAgreeWithOpenCascadeClassifier) {
 }
 TEST(CadReader, BottleTrimsAgreeWithOpenCascadeClassifier) {
   CheckClassification("bottle.brep", 100);
+}
+TEST(CadReader, HammerFaceTrimsAgreeWithOpenCascadeClassifier) {
+  CheckClassification("hammer_face21.brep", 600);
+}
+
+// Face 21 of Debian's hammer.iges (tests/data/cad/README.md): its loop's pcurves meet only
+// within their vertices' tolerance, 9.3e-8 apart in a (U,V) box 0.037 across (2.5e-6 of it,
+// above the relative joint tolerance). The vertex tolerance (9.2e-5 mm, over |dS/dU| ≈ 1e3 mm
+// per unit) closes the loop; the same face with its vertex tolerances cut to 1e-9 mm must fail.
+TEST(CadReader, LoopClosesWithinItsVertexTolerance) {
+  const CadModel m = Read("hammer_face21.brep");
+  ASSERT_TRUE(m.surface);
+  ASSERT_EQ(m.numFaces, 1);
+  EXPECT_TRUE(m.failures.empty());
+  EXPECT_GT(m.maxJointGap, kCadJointTolerance);  // the relative rule alone would refuse it
+
+  TopoDS_Shape face;
+  BRep_Builder b;
+  ASSERT_TRUE(BRepTools::Read(face, Part("hammer_face21.brep").c_str(), b));
+  for (TopExp_Explorer x(face, TopAbs_VERTEX); x.More(); x.Next())
+    Handle(BRep_TVertex)::DownCast(x.Current().TShape())->Tolerance(1e-9);
+  std::filesystem::create_directories(PATCHLIGHT_TEST_OUTPUT_DIR);
+  const std::string tight = std::string(PATCHLIGHT_TEST_OUTPUT_DIR) + "/hammer_face21_tight.brep";
+  ASSERT_TRUE(BRepTools::Write(face, tight.c_str()));
+  std::string error;
+  EXPECT_FALSE(ReadCadFile(tight, {}, &error));
+  EXPECT_NE(error.find("loop does not close"), std::string::npos) << error;
 }
 
 // The bottle's thread is a cylinder face over 1.96 turns: its patches must cover the whole U

@@ -38,12 +38,14 @@
 #include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
+#include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopLoc_Location.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
+#include <TopoDS_Vertex.hxx>
 #include <TopoDS_Wire.hxx>
 
 #include <algorithm>
@@ -336,6 +338,24 @@ bool ConvertApproximate(const FaceContext& f, double u0, double u1, double v0, d
   return true;
 }
 
+// The (U,V) radius of a 3-D tolerance ball at `uv` of `surface`: tolerance / σ_min, σ_min the
+// smaller singular value of the Jacobian [dS/dU dS/dV] (the square root of the smaller
+// eigenvalue of its Gram matrix), since a (U,V) step of length d moves the point by at least
+// σ_min·d. Where σ_min vanishes (a pole) the radius is unbounded: 0, unknown, is returned and
+// the loader's relative joint tolerance applies.
+double UvRadius(const Handle(Geom_Surface) & surface, const gp_Pnt2d& uv, double tolerance) {
+  gp_Pnt p;
+  gp_Vec du, dv;
+  surface->D1(uv.X(), uv.Y(), p, du, dv);
+  const double a = du.SquareMagnitude(), b = du.Dot(dv), c = dv.SquareMagnitude();
+  // Smaller eigenvalue of [[a, b], [b, c]], written to avoid cancellation:
+  // λ_min = det / λ_max, λ_max = (a + c)/2 + sqrt(((a − c)/2)² + b²).
+  const double lmax = 0.5 * (a + c) + std::hypot(0.5 * (a - c), b);
+  const double lmin = lmax > 0 ? (a * c - b * b) / lmax : 0.0;
+  if (!(lmin > 1e-24 * lmax) || !std::isfinite(lmin)) return 0.0;
+  return tolerance / std::sqrt(lmin);
+}
+
 // One edge's pcurve on the FORWARD face as a trim B-spline walked in the wire's direction.
 bool ConvertEdge(const TopoDS_Edge& e, const TopoDS_Face& face, CadTrimEdge& out,
                  std::string& why) {
@@ -371,6 +391,17 @@ bool ConvertEdge(const TopoDS_Edge& e, const TopoDS_Face& face, CadTrimEdge& out
   if (e.Orientation() == TopAbs_REVERSED) std::swap(out.t0, out.t1);
   out.seam = BRep_Tool::IsClosed(e, face);
   out.degenerated = BRep_Tool::Degenerated(e);
+  // The vertex the walk ends at (LastVertex with the edge's orientation), and its tolerance in
+  // (U,V) at the pcurve's end; the face's location moves the surface rigidly or scales it.
+  const TopoDS_Vertex end = TopExp::LastVertex(e, true);
+  if (!end.IsNull()) {
+    TopLoc_Location loc;
+    const Handle(Geom_Surface)& surface = BRep_Tool::Surface(face, loc);
+    const double scale = std::abs(loc.Transformation().ScaleFactor());
+    const gp_Pnt2d at = c->Value(e.Orientation() == TopAbs_REVERSED ? first : last);
+    if (!surface.IsNull() && scale > 0)
+      out.endTolerance = 2.0 * UvRadius(surface, at, BRep_Tool::Tolerance(end) / scale);
+  }
   return true;
 }
 
