@@ -187,7 +187,7 @@ HWY_INLINE V Dot3(V x, V y, V z) {
 }
 
 // Where the kernel's result stands: finite derivatives, not degenerate (IsDegenerate's
-// squared tests against tol²·L² and tol²·|Su|²·|Sv|²), and not on a cone apex's edge.
+// squared tests against tol²·Lu², tol²·Lv² and tol²·|Su|²·|Sv|²), and not on a cone apex's edge.
 struct Finished {
   V nx, ny, nz;
   M regular;
@@ -196,13 +196,14 @@ struct Finished {
 HWY_INLINE Finished Normal(D d, const BezierNetView& net, V u, V v, V sux, V suy, V suz, V svx,
                            V svy, V svz) {
   constexpr double kTol2 = kDegenerateTolerance * kDegenerateTolerance;
-  const V scale2 = hn::Set(d, kTol2 * net.lengthScale * net.lengthScale);
+  const V scaleU2 = hn::Set(d, kTol2 * net.lengthScales.x * net.lengthScales.x);
+  const V scaleV2 = hn::Set(d, kTol2 * net.lengthScales.y * net.lengthScales.y);
   // glm::cross(Su, Sv).
   const V cx = hn::Sub(hn::Mul(suy, svz), hn::Mul(svy, suz));
   const V cy = hn::Sub(hn::Mul(suz, svx), hn::Mul(svz, sux));
   const V cz = hn::Sub(hn::Mul(sux, svy), hn::Mul(svx, suy));
   const V lu2 = Dot3(sux, suy, suz), lv2 = Dot3(svx, svy, svz), c2 = Dot3(cx, cy, cz);
-  M ok = hn::And(hn::Lt(scale2, lu2), hn::Lt(scale2, lv2));
+  M ok = hn::And(hn::Lt(scaleU2, lu2), hn::Lt(scaleV2, lv2));
   ok = hn::And(ok, hn::Lt(hn::Mul(hn::Mul(hn::Set(d, kTol2), lu2), lv2), c2));
   ok = hn::And(ok, hn::And(hn::IsFinite(sux), hn::And(hn::IsFinite(suy), hn::IsFinite(suz))));
   ok = hn::And(ok, hn::And(hn::IsFinite(svx), hn::And(hn::IsFinite(svy), hn::IsFinite(svz))));

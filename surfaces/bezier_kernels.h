@@ -41,8 +41,8 @@ struct BezierNetView {
   int degreeU = 3;
   int degreeV = 3;
   bool rational = false;
-  double lengthScale = 1.0;    ///< the normal rule's length scale
-  std::array<bool, 4> apex{};  ///< cone apex per edge, QuadEdge order (v=0, u=1, v=1, u=0)
+  glm::dvec2 lengthScales{1.0};  ///< the normal rule's length scales along u and v
+  std::array<bool, 4> apex{};    ///< cone apex per edge, QuadEdge order (v=0, u=1, v=1, u=0)
 };
 
 /// Points per kernel pass (its structure-of-arrays buffers live on the stack); larger batches

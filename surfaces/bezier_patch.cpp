@@ -3,6 +3,7 @@
 #include "surfaces/bezier_kernels.h"
 #include "surfaces/normal.h"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -132,9 +133,32 @@ void BezierPatch::Init() {
   lengthScale_ = glm::length(bounds_.Diagonal());
   if (!(lengthScale_ > 0.0)) lengthScale_ = 1.0;
 
-  // Collapsed boundary edges: all control points of the edge within the degeneracy tolerance
-  // of its first one (the same relative tolerance as the normal rule's).
+  // Extents along u and v: the largest bounding-box diagonal of a row (resp. a column) of the
+  // net. A row's points span the u isoline's reach, so dPdu (a degree-weighted sum of their
+  // differences) is commensurate with it however narrow the patch's parameter span was.
   const int nu = degreeU_, nv = degreeV_;
+  double extentU = 0.0, extentV = 0.0;
+  for (int i = 0; i <= nv; ++i) {
+    Bounds3 row;
+    for (int j = 0; j <= nu; ++j) row.Extend(Point(i, j));
+    extentU = std::max(extentU, glm::length(row.Diagonal()));
+  }
+  for (int j = 0; j <= nu; ++j) {
+    Bounds3 column;
+    for (int i = 0; i <= nv; ++i) column.Extend(Point(i, j));
+    extentV = std::max(extentV, glm::length(column.Diagonal()));
+  }
+  lengthScales_ =
+      glm::dvec2(extentU > 0.0 ? extentU : lengthScale_, extentV > 0.0 ? extentV : lengthScale_);
+  // Never below the coordinates' rounding (RoundingLengthScale).
+  double largest = 0.0;
+  for (const glm::dvec3& p : points_)
+    largest = std::max({largest, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  lengthScales_ = glm::max(lengthScales_, glm::dvec2(RoundingLengthScale(largest)));
+
+  // Collapsed boundary edges: all control points of the edge within the degeneracy tolerance
+  // of its first one, relative to the extent along the edge (the normal rule's tolerance): a
+  // row edge (v = 0 or 1) against the u extent, a column edge against the v extent.
   auto edgePoint = [&](QuadEdge e, int k) -> const glm::dvec3& {
     switch (e) {
       case QuadEdge::V0:
@@ -152,11 +176,12 @@ void BezierPatch::Init() {
   apex_ = {};
   for (int e = 0; e < 4; ++e) {
     const QuadEdge edge = static_cast<QuadEdge>(e);
-    const int count = (edge == QuadEdge::V0 || edge == QuadEdge::V1) ? nu + 1 : nv + 1;
+    const bool row = edge == QuadEdge::V0 || edge == QuadEdge::V1;
+    const int count = row ? nu + 1 : nv + 1;
+    const double extent = row ? lengthScales_.x : lengthScales_.y;
     bool same = true;
     for (int k = 1; k < count; ++k) {
-      if (glm::length(edgePoint(edge, k) - edgePoint(edge, 0)) >
-          kDegenerateTolerance * lengthScale_)
+      if (glm::length(edgePoint(edge, k) - edgePoint(edge, 0)) > kDegenerateTolerance * extent)
         same = false;
     }
     collapsed_[e] = same;
@@ -289,11 +314,11 @@ SurfaceSample BezierPatch::EvaluateAt(glm::dvec2 uv, bool wantSecond,
   firstOrder(jet);
   if (wantSecond) {
     secondOrder(jet);
-  } else if (IsDegenerate(s.dPdu, s.dPdv, lengthScale_)) {
+  } else if (IsDegenerate(s.dPdu, s.dPdv, lengthScales_)) {
     jet = accumulate(true);
     secondOrder(jet);
   }
-  ComputeNormal(uv, PatchDomain::Quad, s, d2, lengthScale_);
+  ComputeNormal(uv, PatchDomain::Quad, s, d2, lengthScales_);
 
   // A cone apex has no normal: the limit depends on the direction of approach.
   if ((apex_[0] && v == 0.0) || (apex_[1] && u == 1.0) || (apex_[2] && v == 1.0) ||
@@ -329,7 +354,7 @@ void BezierPatch::EvaluateBatched(std::span<const glm::dvec2> uv,
                                   .degreeU = degreeU_,
                                   .degreeV = degreeV_,
                                   .rational = IsRational(),
-                                  .lengthScale = lengthScale_,
+                                  .lengthScales = lengthScales_,
                                   .apex = apex_};
   // Chunks bound the index buffer; 256 points amortize the dispatch many times over.
   constexpr size_t kChunk = detail::kBezierKernelMaxBatch;

@@ -8,7 +8,8 @@
 //    premultiplied). All exact operations (de Casteljau, degree elevation, splitting) work in
 //    homogeneous coordinates (w·x, w·y, w·z, w), so they are exact for rational patches too.
 //  - Derivatives are analytic: Bernstein derivatives, and the quotient rule for rational
-//    patches (first and second order). Normals follow surfaces/normal.h; along a collapsed
+//    patches (first and second order). Normals follow surfaces/normal.h, with the patch's
+//    extents along u and v as length scales (LengthScales); along a collapsed
 //    boundary edge whose limit normals fan out (a cone apex) normalDefined is false.
 //  - Orientation is N = dPdu × dPdv, whatever that means for the model (teapot: outward).
 //  - Immutable after construction; Evaluate is const and thread-safe.
@@ -65,6 +66,12 @@ class BezierPatch {
   const Bounds3& ControlBounds() const { return bounds_; }
   /// The patch's length scale for relative tolerances: the control-net diagonal (1 if zero).
   double LengthScale() const { return lengthScale_; }
+  /// The patch's geometric extents along u and along v: the largest diagonal of one row's
+  /// (resp. one column's) control points (LengthScale() where that is zero), and never below
+  /// the coordinates' rounding over kDegenerateTolerance (≈ 1e-6 of the largest). The degeneracy
+  /// rule measures dPdu and dPdv against these, so it does not depend on how wide the patch is
+  /// in its parent's parameters (a sliver split off a patch is judged like the patch).
+  glm::dvec2 LengthScales() const { return lengthScales_; }
   /// True when the boundary edge's control points all coincide (a pole or an apex).
   bool EdgeCollapsed(QuadEdge e) const { return collapsed_[static_cast<int>(e)]; }
   /// True when the edge is collapsed and its limit normals disagree (a cone apex): points on
@@ -107,6 +114,7 @@ class BezierPatch {
   std::vector<glm::dvec4> hom_;  // (w·P, w), row-major, for evaluation
   Bounds3 bounds_;
   double lengthScale_ = 1.0;
+  glm::dvec2 lengthScales_{1.0};
   std::array<bool, 4> collapsed_{};
   std::array<bool, 4> apex_{};
 };

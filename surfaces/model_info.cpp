@@ -3,6 +3,7 @@
 #include "surfaces/normal.h"
 #include "surfaces/trim_patch_set.h"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -180,6 +181,22 @@ ModelInfo AnalyzeModel(const PatchSet& surface, const ModelInfoOptions& options)
       }
     }
     surface.Evaluate(patch, uv, out);
+    // The patch's geometric extents along u and v, what the degeneracy tests measure dPdu and
+    // dPdv against: the fastest speed of its u and v isolines over the quadrature points (a
+    // length per unit of parameter, whatever the patch's parametric width), and never below
+    // the rounding of its coordinates.
+    glm::dvec2 extents(0.0);
+    for (const SurfaceSample& o : out) {
+      const double lu = glm::length(o.dPdu), lv = glm::length(o.dPdv);
+      if (std::isfinite(lu)) extents.x = std::max(extents.x, lu);
+      if (std::isfinite(lv)) extents.y = std::max(extents.y, lv);
+    }
+    if (!(extents.x > 0.0)) extents.x = scale;
+    if (!(extents.y > 0.0)) extents.y = scale;
+    const glm::dvec3 reach = glm::max(glm::abs(pb.min), glm::abs(pb.max));
+    const double largest = std::max({reach.x, reach.y, reach.z});
+    if (std::isfinite(largest))
+      extents = glm::max(extents, glm::dvec2(RoundingLengthScale(largest)));
     const PatchTrim* trim = surface.Trim(patch);
     for (size_t k = 0; k < uv.size(); ++k) {
       if (trim && !trim->Contains(uv[k])) continue;
@@ -209,8 +226,9 @@ ModelInfo AnalyzeModel(const PatchSet& surface, const ModelInfoOptions& options)
       for (int k = 0; k < n; ++k) {
         // Tangent along the edge: dP/dt = dPdu·du/dt + dPdv·dv/dt.
         const glm::dvec3 tangent = dir.x * eo[k].dPdu + dir.y * eo[k].dPdv;
-        if (glm::length(tangent) > kDegenerateTolerance * scale) collapsed = false;
-        if (!IsDegenerate(eo[k].dPdu, eo[k].dPdv, scale)) degenerate = false;
+        const double along = std::abs(dir.x) * extents.x + std::abs(dir.y) * extents.y;
+        if (glm::length(tangent) > kDegenerateTolerance * along) collapsed = false;
+        if (!IsDegenerate(eo[k].dPdu, eo[k].dPdv, extents)) degenerate = false;
         if (!eo[k].normalDefined) defined = false;
       }
       if (!collapsed && !degenerate) continue;
@@ -227,7 +245,7 @@ ModelInfo AnalyzeModel(const PatchSet& surface, const ModelInfoOptions& options)
       if (edgeFlagged[c] || edgeFlagged[prev]) continue;
       const glm::dvec2 corner = edges[c].a;
       const SurfaceSample s = surface.EvaluateOne(patch, corner);
-      if (!IsDegenerate(s.dPdu, s.dPdv, scale)) continue;
+      if (!IsDegenerate(s.dPdu, s.dPdv, extents)) continue;
       info.degenerate.push_back(
           {patch, DegenerateKind::DegenerateCorner, CornerName(corner), s.P, s.normalDefined, s.N});
     }

@@ -25,15 +25,16 @@ glm::dvec2 IntoDomain(glm::dvec2 uv, PatchDomain domain) {
 
 }  // namespace
 
-bool IsDegenerate(const glm::dvec3& dPdu, const glm::dvec3& dPdv, double lengthScale) {
-  // Squared comparisons (no square roots on the hot path): |Su|, |Sv| against tol·L, and
-  // |Su × Sv| = |Su|·|Sv|·sin(angle) against tol·|Su|·|Sv| (parallel derivatives give a
-  // noise-only direction).
+bool IsDegenerate(const glm::dvec3& dPdu, const glm::dvec3& dPdv, glm::dvec2 lengthScales) {
+  // Squared comparisons (no square roots on the hot path): |Su| against tol·Lu, |Sv| against
+  // tol·Lv, and |Su × Sv| = |Su|·|Sv|·sin(angle) against tol·|Su|·|Sv| (parallel derivatives
+  // give a noise-only direction).
   constexpr double kTol2 = kDegenerateTolerance * kDegenerateTolerance;
   const double lu2 = glm::dot(dPdu, dPdu);
   const double lv2 = glm::dot(dPdv, dPdv);
-  const double scale2 = kTol2 * lengthScale * lengthScale;
-  if (!(lu2 > scale2) || !(lv2 > scale2)) return true;
+  const double scaleU2 = kTol2 * lengthScales.x * lengthScales.x;
+  const double scaleV2 = kTol2 * lengthScales.y * lengthScales.y;
+  if (!(lu2 > scaleU2) || !(lv2 > scaleV2)) return true;
   const glm::dvec3 c = glm::cross(dPdu, dPdv);
   return !(glm::dot(c, c) > kTol2 * lu2 * lv2);
 }
@@ -48,7 +49,7 @@ glm::dvec3 TaylorNormalStep(glm::dvec2 uv, PatchDomain domain, const glm::dvec3&
 }
 
 void ComputeNormal(glm::dvec2 uv, PatchDomain domain, SurfaceSample& sample,
-                   const SecondDerivatives& second, double lengthScale) {
+                   const SecondDerivatives& second, glm::dvec2 lengthScales) {
   sample.N = glm::dvec3(0.0);
   sample.normalDefined = false;
   const glm::dvec3& su = sample.dPdu;
@@ -56,7 +57,7 @@ void ComputeNormal(glm::dvec2 uv, PatchDomain domain, SurfaceSample& sample,
   if (!Finite(su) || !Finite(sv)) return;
 
   // Regular point: N = normalize(Su × Sv).
-  if (!IsDegenerate(su, sv, lengthScale)) {
+  if (!IsDegenerate(su, sv, lengthScales)) {
     sample.N = glm::normalize(glm::cross(su, sv));
     sample.normalDefined = true;
     return;
@@ -68,11 +69,12 @@ void ComputeNormal(glm::dvec2 uv, PatchDomain domain, SurfaceSample& sample,
   const double len = glm::length(step);
   // The step must stand out of the rounding of its own terms (cancellation means a higher-order
   // singularity, whose limit we do not chase), and out of the noise floor of a patch whose
-  // derivatives are all rounding (≈ 1e-16·L each, so products ≈ 1e-32·L²).
+  // derivatives are all rounding (≈ 1e-16·Lu and 1e-16·Lv, so products ≈ 1e-32·Lu·Lv).
   const double terms =
       glm::length(second.d2Pduu) * glm::length(sv) + glm::length(su) * glm::length(second.d2Pduv) +
       glm::length(second.d2Pduv) * glm::length(sv) + glm::length(su) * glm::length(second.d2Pdvv);
-  const double floor = kDegenerateTolerance * kDegenerateTolerance * lengthScale * lengthScale;
+  const double floor =
+      kDegenerateTolerance * kDegenerateTolerance * lengthScales.x * lengthScales.y;
   if (!(len > kDegenerateTolerance * terms) || !(len > floor) || !std::isfinite(len)) return;
   sample.N = step / len;
   sample.normalDefined = true;

@@ -21,6 +21,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <limits>
 #include <span>
 
 namespace patchlight {
@@ -36,10 +37,26 @@ inline constexpr double kDegenerateTolerance = 1.5e-8;
 /// digits perturb limit directions by ≈ 1e-6; a cone that is visible as one spreads by ≫ 1e-2.
 inline constexpr double kLimitAgreementAngle = 1e-4;
 
-/// True where the first derivatives cannot give a reliable normal: |dPdu| or |dPdv| below
-/// kDegenerateTolerance·lengthScale, or |dPdu × dPdv| below kDegenerateTolerance·|dPdu|·|dPdv|.
-/// `lengthScale` is the patch's size (e.g. its bounding-box diagonal), > 0.
-bool IsDegenerate(const glm::dvec3& dPdu, const glm::dvec3& dPdv, double lengthScale);
+/// The smallest length scale a patch whose coordinates reach `largestCoordinate` in absolute
+/// value can be told from zero at: 64 ulps of that coordinate (a derivative is the degree times
+/// differences of rounded points, which splits have rounded again) over kDegenerateTolerance,
+/// so that a derivative within that rounding of zero counts as vanishing (≈ 1e-6 of the
+/// coordinate). Length scales are clamped to at least this: a pole on a sliver stays a pole.
+inline double RoundingLengthScale(double largestCoordinate) {
+  return 64.0 * std::numeric_limits<double>::epsilon() * largestCoordinate / kDegenerateTolerance;
+}
+
+/// True where the first derivatives cannot give a reliable normal: |dPdu| below
+/// kDegenerateTolerance·lengthScales.x, |dPdv| below kDegenerateTolerance·lengthScales.y, or
+/// |dPdu × dPdv| below kDegenerateTolerance·|dPdu|·|dPdv|. lengthScales are the patch's
+/// geometric extents along u and along v (both > 0): what dPdu and dPdv are commensurate with
+/// whatever the parametric width, so a patch cut to a sliver of its parent's u range, whose
+/// dPdu shrinks with its u extent, is judged like its parent.
+bool IsDegenerate(const glm::dvec3& dPdu, const glm::dvec3& dPdv, glm::dvec2 lengthScales);
+/// The same with one length scale for both directions (e.g. the patch's bounding-box diagonal).
+inline bool IsDegenerate(const glm::dvec3& dPdu, const glm::dvec3& dPdv, double lengthScale) {
+  return IsDegenerate(dPdu, dPdv, glm::dvec2(lengthScale));
+}
 
 /// The (unnormalized) first-order Taylor step of dPdu × dPdv from (u,v) toward the interior of
 /// `domain`: du·(Suu×Sv + Su×Suv) + dv·(Suv×Sv + Su×Svv), with (du,dv) = centroid − (u,v)
@@ -51,7 +68,12 @@ glm::dvec3 TaylorNormalStep(glm::dvec2 uv, PatchDomain domain, const glm::dvec3&
 /// at degenerate points only, `second`. `uv` must already be inside the domain. Callers that
 /// compute second derivatives on demand may call IsDegenerate first and pass zeros otherwise.
 void ComputeNormal(glm::dvec2 uv, PatchDomain domain, SurfaceSample& sample,
-                   const SecondDerivatives& second, double lengthScale);
+                   const SecondDerivatives& second, glm::dvec2 lengthScales);
+/// The same with one length scale for both directions.
+inline void ComputeNormal(glm::dvec2 uv, PatchDomain domain, SurfaceSample& sample,
+                          const SecondDerivatives& second, double lengthScale) {
+  ComputeNormal(uv, domain, sample, second, glm::dvec2(lengthScale));
+}
 
 /// True when every unit normal in `normals` is within `maxAngle` radians of the first one
 /// (an empty or one-element span agrees). A zero vector never agrees.

@@ -61,6 +61,7 @@ target_sources(unit_tests PRIVATE
   trim_domain_test.cpp
   trim_patch_set_test.cpp
   trim_render_test.cpp
+  sliver_degeneracy_test.cpp
 )
 # Mesh-derived normals and the normal-accuracy study (its JSON is checked with nlohmann-json).
 target_sources(unit_tests PRIVATE
