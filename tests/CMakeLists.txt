@@ -158,6 +158,7 @@ target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
   cad_render_test.cpp
   cad_xde_test.cpp
+  cad_mesh_test.cpp
   trim_map_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE OCCT::OCCT)
