@@ -66,6 +66,7 @@ target_sources(unit_tests PRIVATE
   trim_domain_test.cpp
   trim_patch_set_test.cpp
   trim_render_test.cpp
+  sliver_degeneracy_test.cpp
 )
 # Mesh-derived normals and the normal-accuracy study (its JSON is checked with nlohmann-json).
 target_sources(unit_tests PRIVATE
@@ -166,10 +167,11 @@ add_dependencies(unit_tests patchlight patchlight_oiio)
 # program never does. The half-angle axis map of converted circular axes. XDE (names, colours,
 # assemblies) read directly for cad_xde_test, and primitives for the assembly writer below.
 find_package(OCCT 7.6 REQUIRED COMPONENTS
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEP
   TKIGES TKPrim TKCDF TKLCAF TKXCAF TKXDESTEP TKXDEIGES)
 target_sources(unit_tests PRIVATE
   cad_reader_test.cpp
+  cad_render_test.cpp
   cad_xde_test.cpp
   cad_mesh_test.cpp
   trim_map_test.cpp
