@@ -60,7 +60,7 @@ install(TARGETS patchlight_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patch
 set(PATCHLIGHT_PUBLIC_HEADERS
   surfaces/analytic_surfaces.h surfaces/bezier_patch.h surfaces/bpt_reader.h surfaces/bspline.h
   surfaces/builtin_models.h surfaces/cad_module.h surfaces/cad_reader.h
-  surfaces/composite_patch_set.h surfaces/mesh_normals.h
+  surfaces/composite_patch_set.h surfaces/mesh_normal_source.h surfaces/mesh_normals.h
   surfaces/model_info.h surfaces/model_loader.h surfaces/normal.h surfaces/normal_study.h
   surfaces/obj_cage_reader.h surfaces/obj_freeform_reader.h surfaces/subdivision_surface.h
   surfaces/surface.h surfaces/tessellation.h surfaces/trim_curve.h surfaces/trim_domain.h
@@ -68,7 +68,7 @@ set(PATCHLIGHT_PUBLIC_HEADERS
   shading/materials.h shading/phong.h
   render/camera.h render/image.h render/limits.h render/options.h render/renderer.h
   render/scene/scene.h render/scene/framing.h render/scene/render_settings.h
-  render/scene/scene_file.h
+  render/scene/scene_file.h render/scene/camera_path.h
   render/io/image_io.h
   render/post/error_map.h)
 foreach(_header IN LISTS PATCHLIGHT_PUBLIC_HEADERS)
