@@ -101,8 +101,11 @@ TEST(RenderCosts, PatchRangesNameTheTilesWithWork) {
     EXPECT_EQ(s.tileCosts[t].seconds, 0.0) << "tile " << t;
   }
   EXPECT_GT(empty, 0);  // the framed teapot leaves background tiles at the corners
-  for (size_t t = 0; t < reached.size(); ++t)
-    if (s.tileCosts[t].overlaps > 0) EXPECT_GT(reached[t], 0) << "tile " << t;
+  for (size_t t = 0; t < reached.size(); ++t) {
+    if (s.tileCosts[t].overlaps > 0) {
+      EXPECT_GT(reached[t], 0) << "tile " << t;
+    }
+  }
 }
 
 }  // namespace
