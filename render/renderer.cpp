@@ -348,7 +348,7 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   const int tileCount = int(tileList.size());
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
   std::atomic<int> tilesDone{0};
-  if (options.recordCosts) stats->tileCosts.assign(size_t(tilesX) * tilesY, TileCost{});
+  if (options.recordCosts) stats->tileCosts.assign(size_t(tilesX) * tiles.tilesY, TileCost{});
   const Clock::time_point tTiles = Clock::now();
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const auto& range) {

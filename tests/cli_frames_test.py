@@ -23,18 +23,10 @@ def run(args):
 
 
 def read(path):
-    """The file's bytes; in an EXR, the value of the capDate header attribute blanked: the EXR
-    writer (OpenImageIO) stamps the time of writing there, the one byte range that may differ
-    between two writes of the same image."""
+    """The file's bytes, all of them: the EXR writer stamps no time of writing (DateTime is
+    $SOURCE_DATE_EPOCH or the epoch), so two writes of one image are the same file."""
     with open(path, "rb") as f:
-        data = f.read()
-    key = b"capDate\0string\0"
-    at = data.find(key)
-    if path.endswith(".exr") and at >= 0:
-        start = at + len(key) + 4
-        size = int.from_bytes(data[at + len(key):start], "little")
-        data = data[:start] + b"?" * size + data[start + size:]
-    return data
+        return f.read()
 
 
 def main():

@@ -35,12 +35,10 @@ export PL_FRAMES_OUT=frames/frame.####.png
 frame_files=(frame.0000.png frame.0001.png frame.0002.png frame.0003.png frame.0004.png)
 ntiles=4 nchunks=3
 
-# Same bytes, for an EXR with the value of its capDate attribute blanked first: OpenImageIO
-# stamps the time of writing there, the one byte range that differs between two writes of one
-# image (tests/cli_frames_test.py's read() does the blanking). PNG files are compared with cmp.
+# Same bytes, EXR included: the EXR writer stamps no time of writing (DateTime is
+# $SOURCE_DATE_EPOCH or the epoch), so two writes of one image are the same file.
 same_exr_bytes() {
-  PYTHONPATH=$here python3 -c 'import sys; from cli_frames_test import read
-sys.exit(read(sys.argv[1]) != read(sys.argv[2]))' "$1" "$2"
+  cmp -s "$1" "$2"
 }
 
 fail() {

@@ -18,8 +18,7 @@ CASE is one of
 The environment (set by tests/mpi/CMakeLists.txt) keeps Open MPI on this machine: shared memory
 between ranks (btl self,vader), its runtime on loopback (oob_tcp_if_include lo).
 
-EXR files carry the time of writing (capDate, from OpenImageIO): its 19 characters are masked,
-every other byte must be equal. PNG files must be equal whole.
+Files must be equal whole, EXR and PNG alike (the EXR writer stamps no time of writing).
 """
 import os
 import re
@@ -56,16 +55,7 @@ class Runner:
 
 
 def file_bytes(path):
-    data = open(path, "rb").read()
-    if not path.endswith(".exr"):
-        return data
-    key = b"capDate\x00string\x00"
-    at = data.find(key)
-    if at < 0:
-        return data
-    at += len(key)
-    size = int.from_bytes(data[at:at + 4], "little")
-    return data[:at + 4] + b"#" * size + data[at + 4 + size:]
+    return open(path, "rb").read()
 
 
 def same_file(r, serial, shared, what):

@@ -10,6 +10,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <string>
 #include <type_traits>
@@ -63,6 +65,25 @@ void GetWindows(const OIIO::ImageSpec& spec, const std::string& format, Image* i
   }
 }
 
+// The DateTime written (EXR capDate, TIFF's tag). Left out, OpenImageIO stamps the time of
+// writing, and then no two writes of one image are the same file, which the split renders'
+// contract needs (regions, frames and ranks give the bytes of one process). So it is the time
+// $SOURCE_DATE_EPOCH names (the reproducible-builds convention, seconds since 1970 UTC), or
+// else the epoch itself.
+std::string ReproducibleDateTime() {
+  std::time_t t = 0;
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) {
+    char* end = nullptr;
+    const long long seconds = std::strtoll(epoch, &end, 10);
+    if (end != epoch && *end == '\0' && seconds >= 0) t = static_cast<std::time_t>(seconds);
+  }
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y:%m:%d %H:%M:%S", &utc);
+  return text;
+}
+
 bool WriteOiio(const std::string& path, const std::string& format, const Image& image,
                const ImageMetadata& metadata, int bits, std::string* error) {
   const bool isFloat = format == "openexr";
@@ -79,6 +100,7 @@ bool WriteOiio(const std::string& path, const std::string& format, const Image& 
   for (size_t c = 0; c < naov; ++c)
     if (image.aovChannels[c] == "Z") spec.z_channel = 4 + int(c);
   spec.attribute("Software", metadata.software);
+  spec.attribute("DateTime", ReproducibleDateTime());
   if (!metadata.description.empty()) spec.attribute("ImageDescription", metadata.description);
   for (const ImageAttribute& a : metadata.attributes) SetAttribute(spec, a, isFloat);
   if (isFloat) {
