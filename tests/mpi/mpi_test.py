@@ -5,7 +5,7 @@ Usage: mpi_test.py CASE PATCHLIGHT MPIEXEC NUMPROC_FLAG [PREFLAGS...]
 
 CASE is one of
   render-png  teapot 160x120, 4 spp, PNG: -np 1..4 (oversubscribed) x interleaved, dynamic
-  render-exr  EXR with AOVs (Z, N, P, uv, patch) at -np 2 and 4
+  render-exr  EXR with AOVs (Z, N, P, uv, patch) at -np 2 and 4, and a region with Z at -np 2, 3
   render-modes  the depth mode (normalized over every rank's depth range) and the error mode
               (coloured over every rank's largest error)
   study       study CSV and JSON of the teapot (levels) and a subdivision cage (levels and
@@ -112,6 +112,10 @@ def shared_renders(r, tmp, name, args, suffix, runs):
 def case_render_exr(r, tmp):
     shared_renders(r, tmp, "aovs", ["--aov", "Z,N,P,uv,patch"], ".exr",
                    [(2, "interleaved"), (4, "dynamic")])
+    # A region (not on the 32-pixel tile grid) whose tiles the ranks share: the rank messages
+    # carry frame coordinates into the region's image, EXR data window and all.
+    shared_renders(r, tmp, "region", ["--region", "13,7,141,90", "--aov", "Z"], ".exr",
+                   [(2, "interleaved"), (3, "dynamic")])
 
 
 def case_render_modes(r, tmp):
