@@ -3,6 +3,7 @@ add_executable(patchlight)
 target_sources(patchlight PRIVATE
   patchlight_main.cpp
   cli_render.cpp
+  cli_render_args.cpp
   cli_cad_mesh.cpp
   cli_frames.cpp
   cli_cad_colors.cpp
