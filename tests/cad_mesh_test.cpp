@@ -2,6 +2,7 @@
 // (surfaces/cad_mesh_study.h), on Debian's screw.step and bottle.brep.
 #include "surfaces/cad_mesh.h"
 #include "surfaces/cad_mesh_study.h"
+#include "tests/cad_test_data.h"
 
 #include <BRep_Tool.hxx>
 #include <STEPControl_Reader.hxx>
@@ -23,16 +24,6 @@
 
 namespace patchlight {
 namespace {
-
-// unit_tests is not next to the module: name it before the first load.
-const bool kModuleNamed = [] {
-  setenv(kCadModuleEnv, PATCHLIGHT_TEST_CAD_MODULE, 0);
-  return true;
-}();
-
-std::string Part(const char* name) {
-  return std::string(PATCHLIGHT_TEST_DATA_DIR) + "/cad/" + name;
-}
 
 CadModel Read(const std::string& path) {
   std::string error;
@@ -81,7 +72,7 @@ double MaxEdgeTolerance(const std::string& path) {
 // is itself only within tol of the 3-D point's. Two such steps: boundary nodes are held to twice
 // the file's largest edge or vertex tolerance (screw.step: 3e-4 mm; measured 4.8e-4).
 TEST(CadMesh, NodesLieOnTheConvertedSurface) {
-  const std::string path = Part("screw.step");
+  const std::string path = CadTestPart("screw.step");
   const CadModel model = Read(path);
   const double size = Size(model), edgeTol = MaxEdgeTolerance(path);
   const CadFacePatches faces(model);
@@ -115,7 +106,7 @@ TEST(CadMesh, NodesLieOnTheConvertedSurface) {
 // numbers the study compares (1e-9 absolute on unit vectors: a node shared by several triangles
 // may be found in any of them, which changes nothing but round-off).
 TEST(CadMesh, RenderLookupReturnsTheMeshNormals) {
-  const std::string path = Part("screw.step");
+  const std::string path = CadTestPart("screw.step");
   const CadModel model = Read(path);
   std::vector<CadMeshData> meshes = Mesh(path, {1e-3});
   ASSERT_EQ(meshes.size(), 1u);
@@ -143,7 +134,7 @@ TEST(CadMesh, RenderLookupReturnsTheMeshNormals) {
 }
 
 CadStudyResult StudyScrew(std::vector<double> deflections) {
-  const std::string path = Part("screw.step");
+  const std::string path = CadTestPart("screw.step");
   const CadModel model = Read(path);
   CadStudyOptions options;
   options.mesh.deflections = std::move(deflections);
@@ -250,7 +241,8 @@ TEST(CadMeshStudy, CsvColumns) {
 // A deflection that is no positive fraction is refused with one line naming the file.
 TEST(CadMeshStudy, BadDeflectionIsOneLine) {
   std::string error;
-  EXPECT_FALSE(MeshCadFile(Part("screw.step"), CadMeshOptions{.deflections = {-1.0}}, &error));
+  EXPECT_FALSE(
+      MeshCadFile(CadTestPart("screw.step"), CadMeshOptions{.deflections = {-1.0}}, &error));
   EXPECT_NE(error.find("screw.step"), std::string::npos) << error;
   EXPECT_EQ(error.find('\n'), std::string::npos) << error;
 }

@@ -8,6 +8,7 @@
 // |dS/dU × dS/dV| ≥ 1e-6 |dS/dU||dS/dV|), classification exact at every point farther than
 // 1e-7 of the face's UV diagonal from its boundary.
 #include "surfaces/cad_reader.h"
+#include "tests/cad_test_data.h"
 
 #include "surfaces/bezier_patch.h"
 #include "surfaces/model_loader.h"
@@ -42,17 +43,6 @@
 namespace patchlight {
 namespace {
 
-// unit_tests is not next to the module: name it before the first load (the loader keeps its
-// first answer).
-const bool kModuleNamed = [] {
-  setenv(kCadModuleEnv, PATCHLIGHT_TEST_CAD_MODULE, 0);
-  return true;
-}();
-
-std::string Part(const char* name) {
-  return std::string(PATCHLIGHT_TEST_DATA_DIR) + "/cad/" + name;
-}
-
 // OpenCASCADE's own reading of the same file, faces in the same (TopExp_Explorer) order.
 std::vector<TopoDS_Face> OcctFaces(const std::string& path) {
   TopoDS_Shape shape;
@@ -73,7 +63,7 @@ std::vector<TopoDS_Face> OcctFaces(const std::string& path) {
 
 CadModel Read(const char* name) {
   std::string error;
-  std::optional<CadModel> m = ReadCadFile(Part(name), CadReadOptions{}, &error);
+  std::optional<CadModel> m = ReadCadFile(CadTestPart(name), CadReadOptions{}, &error);
   EXPECT_TRUE(m) << error;
   return m ? std::move(*m) : CadModel{};
 }
@@ -130,7 +120,7 @@ double Angle(glm::dvec3 a, glm::dvec3 b) {
 void CheckAgainstOcct(const char* name, int n) {
   const CadModel m = Read(name);
   ASSERT_TRUE(m.surface);
-  const std::vector<TopoDS_Face> faces = OcctFaces(Part(name));
+  const std::vector<TopoDS_Face> faces = OcctFaces(CadTestPart(name));
   ASSERT_EQ(static_cast<int>(faces.size()), m.numFaces);
   EXPECT_TRUE(m.failures.empty()) << m.failures.front().reason;
   // Both parts convert exactly: an approximated face would mean a missing exact map.
@@ -222,7 +212,7 @@ double BoundaryDistance(const TopoDS_Face& fwd, glm::dvec2 uv) {
 void CheckClassification(const char* name, int n) {
   const CadModel m = Read(name);
   ASSERT_TRUE(m.surface);
-  const std::vector<TopoDS_Face> faces = OcctFaces(Part(name));
+  const std::vector<TopoDS_Face> faces = OcctFaces(CadTestPart(name));
   ASSERT_EQ(m.faces.size(), faces.size());  // every face of the part is classified
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -296,7 +286,7 @@ TEST(CadReader, LoopClosesWithinItsVertexTolerance) {
 
   TopoDS_Shape face;
   BRep_Builder b;
-  ASSERT_TRUE(BRepTools::Read(face, Part("hammer_face21.brep").c_str(), b));
+  ASSERT_TRUE(BRepTools::Read(face, CadTestPart("hammer_face21.brep").c_str(), b));
   for (TopExp_Explorer x(face, TopAbs_VERTEX); x.More(); x.Next())
     Handle(BRep_TVertex)::DownCast(x.Current().TShape())->Tolerance(1e-9);
   std::filesystem::create_directories(PATCHLIGHT_TEST_OUTPUT_DIR);
@@ -327,7 +317,7 @@ TEST(CadReader, BottleThreadFaceCoversMoreThanOneTurn) {
   EXPECT_DOUBLE_EQ(lo, thread->domain.min.x);
   EXPECT_DOUBLE_EQ(hi, thread->domain.max.x);
   // Half of the face lies in its second turn: points there are in the domain and on the surface.
-  const std::vector<TopoDS_Face> faces = OcctFaces(Part("bottle.brep"));
+  const std::vector<TopoDS_Face> faces = OcctFaces(CadTestPart("bottle.brep"));
   const double diag = glm::length(m.bounds.Diagonal());
   int checked = 0;
   for (int p = thread->firstPatch; p < thread->firstPatch + thread->numPatches; ++p) {
@@ -347,7 +337,7 @@ TEST(CadReader, BottleThreadFaceCoversMoreThanOneTurn) {
 TEST(CadReader, SpherePoleHasTheLimitNormal) {
   const CadModel m = Read("bottle.brep");
   ASSERT_TRUE(m.surface);
-  const std::vector<TopoDS_Face> faces = OcctFaces(Part("bottle.brep"));
+  const std::vector<TopoDS_Face> faces = OcctFaces(CadTestPart("bottle.brep"));
   const auto& set = static_cast<const BezierPatchSet&>(*m.surface->Base());
   int poles = 0;
   for (int p = 0; p < m.surface->NumPatches(); ++p) {
@@ -396,7 +386,7 @@ TEST(CadReader, ScrewSeamIsKeptTwice) {
 TEST(CadReader, ReversedFacesFlipTheirNormal) {
   const CadModel m = Read("screw.step");
   ASSERT_TRUE(m.surface);
-  const std::vector<TopoDS_Face> faces = OcctFaces(Part("screw.step"));
+  const std::vector<TopoDS_Face> faces = OcctFaces(CadTestPart("screw.step"));
   int reversed = 0;
   for (int p = 0; p < m.surface->NumPatches(); ++p) {
     const CadFaceSummary& f = m.faces[m.patchFace[p]];
@@ -419,7 +409,7 @@ TEST(CadReader, ReversedFacesFlipTheirNormal) {
 // The program's door: LoadModel opens CAD files by extension.
 TEST(CadReader, LoadModelOpensStep) {
   std::string error;
-  const LoadedModel m = LoadModel(Part("screw.step"), {}, &error);
+  const LoadedModel m = LoadModel(CadTestPart("screw.step"), {}, &error);
   ASSERT_TRUE(m.surface) << error;
   EXPECT_NE(m.kind.find("STEP, 10 faces"), std::string::npos) << m.kind;
   EXPECT_NE(dynamic_cast<const TrimmedPatchSet*>(m.surface.get()), nullptr);

@@ -17,6 +17,7 @@
 //    to "not covered" when all 25 miss.
 #include "surfaces/bezier_patch.h"
 #include "surfaces/cad_reader.h"
+#include "tests/cad_test_data.h"
 #include "tests/raster_frame.h"
 
 #include <BRepBndLib.hxx>
@@ -43,11 +44,6 @@
 
 namespace patchlight {
 namespace {
-
-const bool kModuleNamed = [] {
-  setenv(kCadModuleEnv, PATCHLIGHT_TEST_CAD_MODULE, 0);
-  return true;
-}();
 
 constexpr int kWidth = 96, kHeight = 72, kStrata = 3;
 

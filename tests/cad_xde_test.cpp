@@ -9,6 +9,7 @@
 // cad_reader_test), colours within 1e-6 (one float rounding of XDE's doubles).
 #include "surfaces/cad_info.h"
 #include "surfaces/cad_reader.h"
+#include "tests/cad_test_data.h"
 
 #include "render/image.h"
 #include "render/io/image_io.h"
@@ -48,19 +49,14 @@
 namespace patchlight {
 namespace {
 
-const bool kModulesNamed = [] {
-  setenv(kCadModuleEnv, PATCHLIGHT_TEST_CAD_MODULE, 0);
+const bool kOiioModuleNamed = [] {
   setenv(kOiioModuleEnv, PATCHLIGHT_TEST_OIIO_MODULE, 0);
   return true;
 }();
 
-std::string Part(const char* name) {
-  return std::string(PATCHLIGHT_TEST_DATA_DIR) + "/cad/" + name;
-}
-
 CadModel Read(const char* name) {
   std::string error;
-  std::optional<CadModel> m = ReadCadFile(Part(name), CadReadOptions{}, &error);
+  std::optional<CadModel> m = ReadCadFile(CadTestPart(name), CadReadOptions{}, &error);
   EXPECT_TRUE(m) << error;
   return m ? std::move(*m) : CadModel{};
 }
@@ -174,7 +170,7 @@ void ExpectColor(const std::optional<glm::vec3>& got, const std::optional<glm::v
 // Every part occurrence and face of `name` against the oracle: names, paths, colours, and the
 // placement at the centre of every patch.
 void CheckAgainstXde(const CadModel& m, const char* name) {
-  Oracle xde(Part(name));
+  Oracle xde(CadTestPart(name));
   ASSERT_EQ(m.parts.size(), xde.leaves.size());
   const double diag = glm::length(m.bounds.Diagonal());
   int face = 0;
@@ -275,7 +271,7 @@ TEST(CadXde, InfoCountsMatchOpenCascadesTopology) {
   const CadModel m = Read("screw.step");
   const std::string report = FormatCadInfo(m);
   // OpenCASCADE's own counts of the same file.
-  Oracle xde(Part("screw.step"));
+  Oracle xde(CadTestPart("screw.step"));
   ASSERT_EQ(xde.leaves.size(), 1u);
   std::map<std::string, std::pair<int, int>> byType;  // faces, reversed
   int edges = 0, seams = 0, degenerated = 0, wires = 0, faces = 0;
@@ -334,7 +330,7 @@ TEST(CadXde, RenderUsesTheColoursUnlessAMaterialIsGiven) {
   auto render = [&](const std::string& extra, const std::string& name) {
     const std::string out = (dir / name).string();
     const std::string command = std::string(PATCHLIGHT_TEST_PROGRAM) + " render '" +
-                                Part("linkage.step") + "' -o '" + out +
+                                CadTestPart("linkage.step") + "' -o '" + out +
                                 "' --size 192x108 --spp 1 --eye 0,50,5 --target 0,0,5 "
                                 "--ortho 12 -q " +
                                 extra;
