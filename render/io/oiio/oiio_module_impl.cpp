@@ -306,7 +306,7 @@ bool ReadStoredOiio(const std::string& path, Image* image, ImageFileInfo* info,
   image->aov.resize(pixels * naov);
   for (size_t p = 0; p < pixels; ++p) {
     std::copy_n(&all[p * nch], 4, &image->rgba[p * 4]);
-    std::copy_n(&all[p * nch + 4], naov, &image->aov[p * naov]);
+    if (naov > 0) std::copy_n(&all[p * nch + 4], naov, &image->aov[p * naov]);
   }
   info->format = format;
   info->bits = bits;
