@@ -10,9 +10,6 @@ endforeach()
 target_link_libraries(fuzz_bpt_reader PRIVATE surfaces)
 target_link_libraries(fuzz_obj_cage_reader PRIVATE surfaces)
 target_link_libraries(fuzz_obj_freeform_reader PRIVATE surfaces)
-# The scene reader alone: its source file (and the filter table it checks filter names
-# against) on the shading library, so the fuzzer neither waits for nor depends on the rest of
-# the render pipeline.
-target_sources(fuzz_scene_file PRIVATE ${PROJECT_SOURCE_DIR}/render/scene/scene_file.cpp
-                                       ${PROJECT_SOURCE_DIR}/render/filters.cpp)
-target_link_libraries(fuzz_scene_file PRIVATE shading surfaces nlohmann_json::nlohmann_json glm::glm)
+# The scene reader is part of the render library: a scene's camera animation is checked by
+# resolving it (render/scene/camera_path.h), which frames the scene as Render does.
+target_link_libraries(fuzz_scene_file PRIVATE render nlohmann_json::nlohmann_json glm::glm)
