@@ -4,8 +4,8 @@
  * nothing is pending, so that it does not spin a core away from rank 0's own tiles), or with a
  * blocking receive when run with the argument "block". Prints the median and the mean round trip
  * of 2000 requests after 200 warm-up ones. Not part of the build (it needs only mpicc):
- *   mpicc -O2 -o /tmp/pingpong bench/mpi_pingpong.c
- *   mpirun -np 2 /tmp/pingpong [block]   (with the loopback-only environment of docs/cluster.md)
+ *   mpicc -O2 -o build/release/mpi_pingpong bench/mpi_pingpong.c
+ *   mpirun -np 2 build/release/mpi_pingpong [block]   (with the loopback-only environment of docs/cluster.md)
  */
 #include <mpi.h>
 #include <stdio.h>
