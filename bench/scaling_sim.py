@@ -116,6 +116,18 @@ class CostMap:
     def num(self, key):
         return float(self.summary[key])
 
+    def scaled(self, k):
+        """The same map on a core k times slower: the render's own work (load, set-up, dicing,
+        tiles, write) scaled by k; process, MPI and launcher start-ups, latencies and
+        bandwidths are the constants above and stay."""
+        import copy
+        out = copy.copy(self)
+        out.cost = [c * k for c in self.cost]
+        out.load, out.setup, out.dice, out.write = (k * self.load, k * self.setup,
+                                                    k * self.dice, k * self.write)
+        out.patches = [(a, b, c, d, k * e) for a, b, c, d, e in self.patches]
+        return out
+
     def serial(self):
         return PROCESS_START + self.load + self.setup + self.dice + sum(self.cost) + self.write
 
@@ -380,16 +392,28 @@ def runs(maps, patchlight, repeat):
                     walls[name].append(time.perf_counter() - start)
                     if done.returncode != 0:
                         sys.exit(f"scaling_sim: {' '.join(cmd)} failed:\n{done.stderr}")
-            print(f"\n{scene} (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
-            print("| run | predicted s | measured s (median of "
-                  f"{repeat}) | predicted / serial | measured / serial |")
-            print("|---|---|---|---|---|")
+            # The machine's speed for this render drifts between minutes (the tile pass of the
+            # default teapot took 0.60 s and 1.17 s of CPU in two runs ten minutes apart on an
+            # idle machine), so besides the map as measured, the prediction is also given with
+            # the map scaled to this run's serial time (CostMap.scaled): what the model says
+            # for the cores as fast as they were during these runs.
             serial = statistics.median(walls["serial"])
+            k = (serial - PROCESS_START) / (predicted["serial"] - PROCESS_START)
+            scaled = cmap.scaled(k)
+            calibrated = {"serial": scaled.serial(),
+                          "np1": frame_time(scaled, 1, "interleaved")[0],
+                          "np2 interleaved": frame_time(scaled, 2, "interleaved")[0],
+                          "np2 dynamic": frame_time(scaled, 2, "dynamic")[0]}
+            print(f"\n{scene} (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
+                  f"map scaled by {k:.2f} to this run's serial time)")
+            print("| run | predicted s | predicted, scaled s | measured s (median of "
+                  f"{repeat}) | predicted / serial | scaled / serial | measured / serial |")
+            print("|---|---|---|---|---|---|---|")
             for name, _, _ in configs:
                 m = statistics.median(walls[name])
-                print(f"| {name} | {predicted[name]:.2f} | {m:.2f} | "
-                      f"{predicted[name] / predicted['serial']:.2f} | {m / serial:.2f} |")
-
+                print(f"| {name} | {predicted[name]:.2f} | {calibrated[name]:.2f} | {m:.2f} | "
+                      f"{predicted[name] / predicted['serial']:.2f} | "
+                      f"{calibrated[name] / calibrated['serial']:.2f} | {m / serial:.2f} |")
 
 def measure(tile_costs, maps, repeat):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
