@@ -39,9 +39,15 @@ target_sources(render PRIVATE
   filters.cpp
 )
 set_source_files_properties(filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The film's separable resolve, one kernel per instruction set (Highway), the same bits on each:
+# no FMA contraction.
+target_sources(render PRIVATE
+  film_kernels.cpp
+)
+set_source_files_properties(film_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
-  PRIVATE patchlight_warnings TBB::tbb
+  PRIVATE patchlight_warnings TBB::tbb hwy::hwy
   PRIVATE nlohmann_json::nlohmann_json)
 
 # io/: images without OpenImageIO at startup: the native PNG writer (zlib), and the loader

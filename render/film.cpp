@@ -1,6 +1,7 @@
 // The film: a reconstruction filter (render/filters.h) tabulated once, and the per-tile resolve.
 #include "render/film.h"
 
+#include "render/film_kernels.h"
 #include "render/filters.h"
 
 #include <algorithm>
@@ -57,69 +58,13 @@ bool FilterTable::Create(const std::string& name, float width, FilterTable* out,
 
 namespace {
 
-// The separable resolve works on lanes of kLanes samples: each sample pixel's samples are
-// copied into a slot of SampleSlots(spp) entries (unused ones weigh 0), so the inner loop has a
-// fixed trip count and keeps kLanes partial sums, which the compiler vectorizes without
-// reassociating anything — the sums, and so the image, are the same for every tiling.
+// The separable resolve (render/film_kernels.cpp) works on lanes of kLanes samples: each sample
+// pixel's samples are copied into a slot of SampleSlots(spp) entries (unused ones weigh 0), so
+// the inner loop has a fixed trip count and keeps kLanes partial sums, without reassociating
+// anything: the sums, and so the image, are the same for every tiling and every CPU.
 constexpr int kLanes = 4;
 int SampleSlots(int spp) {
   return (spp + kLanes - 1) / kLanes * kLanes;
-}
-
-// Normalize by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1); a
-// negative-lobed filter whose weights cancel gives black.
-void WriteNormalized(float sumW, float sumA, glm::vec3 sumC, float* out) {
-  if (std::abs(sumW) > 1e-20f) {
-    out[0] = sumC.x / sumW;
-    out[1] = sumC.y / sumW;
-    out[2] = sumC.z / sumW;
-    out[3] = sumA / sumW;
-  } else {
-    out[0] = out[1] = out[2] = out[3] = 0.0f;
-  }
-}
-
-// One output pixel of a separable filter: Σw, Σw·α, Σw·c over the (2m+1)² sample pixels
-// around it, each sample's weight the product of its two 1-D factors toward this pixel.
-// kFull: every sample in reach is a hit, so Σw·α = Σw·1 = Σw exactly (the same products
-// summed in the same order) and the α sums are skipped.
-template <bool kFull>
-void ResolveSeparablePixel(const FilmScratch& sc, int regionWidth, int slots, int taps, int qx0,
-                           int qy0, float* out) {
-  float w[kLanes] = {}, a[kLanes] = {}, r[kLanes] = {}, g[kLanes] = {}, b[kLanes] = {};
-  for (int ey = 0; ey < taps; ++ey) {
-    for (int ex = 0; ex < taps; ++ex) {
-      // The sample pixel q at offset (ex − m, ey − m) from this one: its samples' weights
-      // toward this pixel are its taps ex and ey (see ResolvePixels for the layout).
-      const size_t q = size_t(qy0 + ey) * regionWidth + size_t(qx0 + ex);
-      const size_t base = q * slots;
-      const float* wx = &sc.wx[(q * taps + ex) * slots];
-      const float* wy = &sc.wy[(q * taps + ey) * slots];
-      const float* hit = &sc.alpha[base];
-      const float* cr = &sc.red[base];
-      const float* cg = &sc.green[base];
-      const float* cb = &sc.blue[base];
-      for (int s0 = 0; s0 < slots; s0 += kLanes) {
-        for (int l = 0; l < kLanes; ++l) {
-          const float ww = wx[s0 + l] * wy[s0 + l];
-          w[l] += ww;
-          if (!kFull) a[l] += ww * hit[s0 + l];
-          r[l] += ww * cr[s0 + l];
-          g[l] += ww * cg[s0 + l];
-          b[l] += ww * cb[s0 + l];
-        }
-      }
-    }
-  }
-  float sumW = 0.0f, sumA = 0.0f, sumR = 0.0f, sumG = 0.0f, sumB = 0.0f;
-  for (int l = 0; l < kLanes; ++l) {
-    sumW += w[l];
-    sumA += kFull ? w[l] : a[l];
-    sumR += r[l];
-    sumG += g[l];
-    sumB += b[l];
-  }
-  WriteNormalized(sumW, sumA, glm::vec3(sumR, sumG, sumB), out);
 }
 
 // A non-separable filter (the 2-D table) over the (2m+1)² sample pixels around (px, py).
@@ -146,7 +91,7 @@ void ResolveGeneralPixel(const TileSamples& samples, const std::vector<glm::vec3
       }
     }
   }
-  WriteNormalized(sumW, sumA, sumC, out);
+  detail::WriteNormalized(sumW, sumA, sumC.x, sumC.y, sumC.z, out);
 }
 
 }  // namespace
@@ -161,19 +106,12 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
 
   // Which sample pixels have any hit: pixels with none in reach are background (0).
   const size_t samplePixels = size_t(r.width) * r.height;
-  // 1: some sample hit, 2: all did.
   sc.pixelHit.assign(samplePixels, 0);
   for (size_t q = 0, k = 0; q < samplePixels; ++q) {
     int hits = 0;
     for (int s = 0; s < spp; ++s, ++k) hits += samples.id[k] != kNoHit;
-    sc.pixelHit[q] = hits == spp ? 2 : hits > 0 ? 1 : 0;
+    sc.pixelHit[q] = hits > 0;
   }
-  auto full = [&](int px, int py) {
-    for (int qy = py - m; qy <= py + m; ++qy)
-      for (int qx = px - m; qx <= px + m; ++qx)
-        if (sc.pixelHit[size_t(qy - r.y0) * r.width + size_t(qx - r.x0)] != 2) return false;
-    return true;
-  };
   auto background = [&](int px, int py) {
     for (int qy = py - m; qy <= py + m; ++qy)
       for (int qx = px - m; qx <= px + m; ++qx)
@@ -202,22 +140,17 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
     // e − ½ + offset from that pixel's centre: its weight factor X(e − ½ + offset) is stored
     // as tap e + m (FilterTable::TapsX). The weights depend on the offsets only, not on the
     // tile. Colour is 0 for background samples (ShadeSamples), alpha is 1 for hits.
-    // Layout: sample pixel q's slots s (its samples, then padding) at q·slots + s for
-    // alpha and colour; its tap e of slot s at (q·taps + e)·slots + s for the weights, so
-    // both the setup's writes and the resolve's reads stay within the pixel's own block.
+    // Layout: sample pixel q's slots s (its samples, then padding) in groups of kLanes, each
+    // group's coverage, red, green and blue lanes side by side (SeparableResolveJob); its tap e
+    // of slot s at (q·taps + e)·slots + s for the weights, so both the setup's writes and the
+    // resolve's reads stay within the pixel's own block.
     const size_t totalSlots = samplePixels * slots;
     sc.wx.resize(totalSlots * taps);
     sc.wy.resize(totalSlots * taps);
-    sc.alpha.resize(totalSlots);
-    sc.red.resize(totalSlots);
-    sc.green.resize(totalSlots);
-    sc.blue.resize(totalSlots);
+    sc.channels.resize(totalSlots * 4);
     float* const wx = sc.wx.data();
     float* const wy = sc.wy.data();
-    float* const alpha = sc.alpha.data();
-    float* const red = sc.red.data();
-    float* const green = sc.green.data();
-    float* const blue = sc.blue.data();
+    float* const channels = sc.channels.data();
     for (size_t q = 0, k = 0; q < samplePixels; ++q) {
       if (!sc.pixelUsed[q]) {
         k += size_t(spp);
@@ -230,36 +163,46 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
         filter.TapsY(&samples.y[k + s0], count, wy + tap0 + s0, size_t(slots));
       }
       for (int s = 0; s < slots; ++s) {
-        const size_t slot = q * slots + s;
+        float* const group = channels + (q * slots + size_t(s - s % kLanes)) * 4;
+        const int l = s % kLanes;
         if (s >= spp) {  // padding: weight 0, nothing to add
           for (int e = 0; e < taps; ++e) wx[tap0 + size_t(e) * slots + s] = 0.0f;
           for (int e = 0; e < taps; ++e) wy[tap0 + size_t(e) * slots + s] = 0.0f;
-          alpha[slot] = red[slot] = green[slot] = blue[slot] = 0.0f;
+          for (int c = 0; c < 4; ++c) group[c * kLanes + l] = 0.0f;
           continue;
         }
-        alpha[slot] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
-        red[slot] = colour[k].x;
-        green[slot] = colour[k].y;
-        blue[slot] = colour[k].z;
+        group[l] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
+        group[kLanes + l] = colour[k].x;
+        group[2 * kLanes + l] = colour[k].y;
+        group[3 * kLanes + l] = colour[k].z;
         ++k;
       }
     }
+    detail::SeparableResolveJob job;
+    job.wx = wx;
+    job.wy = wy;
+    job.channels = channels;
+    job.filtered = sc.filtered.data();
+    job.regionWidth = r.width;
+    job.slots = slots;
+    job.taps = taps;
+    job.qx0 = x0 - m - r.x0;
+    job.qy0 = y0 - m - r.y0;
+    job.width = outW;
+    job.height = outH;
+    job.out = &image->rgba[image->FrameIndex(x0, y0) * 4];
+    job.outStride = size_t(image->width) * 4;
+    detail::ResolveSeparable(job);
+    return;
   }
 
   for (int py = y0; py < y1; ++py) {
     for (int px = x0; px < x1; ++px) {
       float* out = &image->rgba[image->FrameIndex(px, py) * 4];
-      if (!sc.filtered[size_t(py - y0) * outW + (px - x0)]) {
+      if (!sc.filtered[size_t(py - y0) * outW + (px - x0)])
         out[0] = out[1] = out[2] = out[3] = 0.0f;
-      } else if (separable) {
-        const int qx0 = px - m - r.x0, qy0 = py - m - r.y0;
-        if (full(px, py))
-          ResolveSeparablePixel<true>(sc, r.width, slots, taps, qx0, qy0, out);
-        else
-          ResolveSeparablePixel<false>(sc, r.width, slots, taps, qx0, qy0, out);
-      } else {
+      else
         ResolveGeneralPixel(samples, colour, filter, px, py, out);
-      }
     }
   }
 }

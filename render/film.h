@@ -104,9 +104,9 @@ class FilterTable {
 /// Reusable per-thread buffers of the resolve.
 struct FilmScratch {
   /// Separable filters: each sample's 1-D weights per tap, and its coverage and colour, in
-  /// slots padded per sample pixel to whole vector lanes (film.cpp has the layout).
-  std::vector<float> wx, wy, alpha, red, green, blue;
-  std::vector<uint8_t> pixelHit;   ///< per sample pixel: 0 no sample hit, 1 some, 2 all
+  /// slots padded per sample pixel to whole vector lanes (render/film_kernels.h has the layout).
+  std::vector<float> wx, wy, channels;
+  std::vector<uint8_t> pixelHit;   ///< per sample pixel: 1 when some sample hit, else 0
   std::vector<uint8_t> pixelUsed;  ///< per sample pixel: read by a filtered output pixel
   std::vector<uint8_t> filtered;   ///< per output pixel: not background (a hit within reach)
 };
