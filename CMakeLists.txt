@@ -43,6 +43,9 @@ endif()
 # Only the patchlight_oiio module links it (render/CMakeLists.txt).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+# OpenEXR 3 (Debian's libopenexr-dev, the library OpenImageIO itself writes EXR with): EXR
+# output without loading OpenImageIO. Only the patchlight_exr module links it.
+find_package(OpenEXR 3 CONFIG REQUIRED)
 
 # --- warnings: one INTERFACE target every patchlight target links ---------------------------
 add_library(patchlight_warnings INTERFACE)

@@ -25,10 +25,11 @@ configure: deps $(BUILD_DIR)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The demo builds only what it runs: the program with its libraries, and the OpenImageIO module
-# (a PNG needs none, but the EXR or TIFF a newcomer tries next does). make test builds everything.
+# The demo builds only what it runs: the program with its libraries, and the OpenImageIO and
+# OpenEXR modules (a PNG needs none, but the EXR or TIFF a newcomer tries next does). make test
+# builds everything.
 demo: configure
-	cmake --build $(BUILD_DIR) -j $(JOBS) --target patchlight patchlight_oiio
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target patchlight patchlight_oiio patchlight_exr
 	$(BUILD_DIR)/patchlight render -o teapot.png
 
 test: unit-test sanitize fuzz-smoke

@@ -5,8 +5,10 @@
 #   P/lib/libpatchlight_{surfaces,shading,render}.a      the three libraries (static by default)
 #   P/bin/patchlight                                     the command-line program
 #   P/lib/patchlight/patchlight_oiio.so                  the OpenImageIO module the program and
-#                                                        the library dlopen() for EXR/TIFF,
+#                                                        the library dlopen() for TIFF,
 #                                                        image reading and colour-bar text
+#   P/lib/patchlight/patchlight_exr.so                   the OpenEXR module they dlopen() to
+#                                                        write EXR
 #   P/lib/patchlight/patchlight_cad.so                   the OpenCASCADE module the library
 #                                                        dlopen()s to read STEP/IGES/BREP
 #   P/lib/cmake/patchlight/                              patchlightConfig.cmake, ...Version,
@@ -50,6 +52,8 @@ install(TARGETS patchlight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # <program dir>/../<libdir>/patchlight/, or at the compiled-in <prefix>/<libdir>/patchlight/
 # (render/io/oiio_module.h).
 install(TARGETS patchlight_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
+# The same for the OpenEXR module (render/io/exr_module.h), which writes EXR.
+install(TARGETS patchlight_exr LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
 # The same for the CAD module (surfaces/cad_module.h); OpenCASCADE is not in the export either.
 install(TARGETS patchlight_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
 

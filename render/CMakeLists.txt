@@ -52,6 +52,7 @@ target_sources(render PRIVATE
   io/image_io.cpp
   io/png_writer.cpp
   io/oiio_module.cpp
+  io/exr_module.cpp
 )
 target_link_libraries(render PRIVATE ZLIB::ZLIB)
 
@@ -70,3 +71,17 @@ set_target_properties(patchlight_oiio PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 # Programs that may need it (EXR/TIFF output, colour bars) build it too.
 add_dependencies(render patchlight_oiio)
+
+# patchlight_exr.so: EXR output through OpenEXR's own library (render/io/exr/exr_module_impl.cpp),
+# so an EXR render loads five small libraries instead of OpenImageIO's ~260 shared objects
+# (docs/performance.md). A MODULE like patchlight_oiio, next to the program in the build tree.
+add_library(patchlight_exr MODULE io/exr/exr_module_impl.cpp)
+target_link_libraries(patchlight_exr PRIVATE patchlight_root glm::glm patchlight_warnings
+                      OpenEXR::OpenEXR)
+set_target_properties(patchlight_exr PROPERTIES
+  PREFIX ""
+  OUTPUT_NAME patchlight_exr
+  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}"
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(render patchlight_exr)

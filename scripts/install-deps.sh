@@ -9,8 +9,9 @@ packages=(
   libeigen3-dev       # control nets of any degree, least squares
   libglm-dev          # vector math, camera
   zlib1g-dev          # the PNG writer
-  libopenimageio-dev  # EXR/TIFF output and image reading, in the patchlight_oiio module
+  libopenimageio-dev  # TIFF output and image reading, in the patchlight_oiio module
   openimageio-tools   # oiiotool, used to inspect outputs
+  libopenexr-dev      # EXR output through OpenEXR itself, in the patchlight_exr module (no OpenImageIO load)
   libtbb-dev          # tiles in parallel
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev  # OpenCASCADE 7.6: STEP/IGES/BREP, in the patchlight_cad module

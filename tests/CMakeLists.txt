@@ -157,11 +157,15 @@ target_sources(unit_tests PRIVATE
   turbo_table_test.cpp
   error_map_test.cpp
 )
+# The EXR writer of the OpenEXR module against OpenImageIO's (read back through it); the test
+# points the loader at the build's module (unit_tests is not next to it).
+target_sources(unit_tests PRIVATE exr_writer_test.cpp)
 target_link_libraries(unit_tests PRIVATE PkgConfig::OpenImageIO ZLIB::ZLIB TBB::tbb)
 target_compile_definitions(unit_tests PRIVATE
   PATCHLIGHT_TEST_OIIO_MODULE="$<TARGET_FILE:patchlight_oiio>"
+  PATCHLIGHT_TEST_EXR_MODULE="$<TARGET_FILE:patchlight_exr>"
   PATCHLIGHT_TEST_PROGRAM="$<TARGET_FILE:patchlight>")
-add_dependencies(unit_tests patchlight patchlight_oiio)
+add_dependencies(unit_tests patchlight patchlight_oiio patchlight_exr)
 # CAD files through the OpenCASCADE module, held against OpenCASCADE itself: the test
 # links the toolkits directly for its oracle (evaluation and BRepClass_FaceClassifier); the
 # program never does. The half-angle axis map of converted circular axes. XDE (names, colours,

@@ -29,7 +29,8 @@ skip=77
 # A small job that still exercises the edges: 97x61 is divided unevenly by the 2x2 grid (tiles
 # of 48 and 49 columns, 30 and 31 rows), and 5 frames in chunks of 2 leave a last chunk of 1.
 # Frames as PNG, tiles and their merge as EXR (data windows), so both writers are held to it.
-# Few processes: each one that writes EXR loads OpenImageIO, which is most of its run time.
+# Few processes: the merge reads its tiles through OpenImageIO, whose loading is most of its run
+# time (writing EXR loads only OpenEXR).
 export PL_SIZE=97x61 PL_GRID=2x2 PL_FRAMES=0-4 PL_CHUNK=2 PL_FRAME=3 PL_ARGS="--spp 4"
 export PL_FRAMES_OUT=frames/frame.####.png
 frame_files=(frame.0000.png frame.0001.png frame.0002.png frame.0003.png frame.0004.png)

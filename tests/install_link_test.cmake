@@ -7,9 +7,10 @@
 #      find_package(patchlight) alone, builds, and runs;
 #   4. its output holds the evaluated point, the normal and the teapot's patch count, and the
 #      image it wrote exists and is not empty;
-#   5. the OpenImageIO module is installed in <libdir>/patchlight, and the installed program
-#      writes an .exr through it (found from its own folder, no PATCHLIGHT_OIIO_MODULE), while
-#      the program itself links no OpenImageIO.
+#   5. the OpenImageIO and OpenEXR modules are installed in <libdir>/patchlight, and the
+#      installed program writes a .tif and an .exr through them (found from its own folder, no
+#      PATCHLIGHT_OIIO_MODULE or PATCHLIGHT_EXR_MODULE), while the program itself links neither
+#      OpenImageIO nor OpenEXR.
 #
 # cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DCXX_COMPILER=... [-DBUILD_TYPE=...]
 #       [-DGENERATOR=...] [-DCXX_FLAGS=...] [-DLINKER_FLAGS=...] -P install_link_test.cmake
@@ -142,16 +143,21 @@ endforeach()
 expect_nonempty_file("${_image}" "link_example" _bytes)
 message(STATUS "link_example:\n${_run}image: ${_bytes} bytes")
 
-# 5. The module, through the installed program alone: no environment variable pointing at the
-# build tree, so the program must find <prefix>/bin/../<libdir>/patchlight/patchlight_oiio.so.
-set(_exr "${_work}/installed.exr")
-run_step("installed patchlight writes an .exr through the module" _out
-         "${CMAKE_COMMAND}" -E env --unset=PATCHLIGHT_OIIO_MODULE
-         "${_prefix}/bin/patchlight" render builtin:teapot --size 32x24 -q -o "${_exr}")
-expect_nonempty_file("${_exr}" "the installed patchlight" _bytes)
+# 5. The modules, through the installed program alone: no environment variable pointing at the
+# build tree, so the program must find <prefix>/bin/../<libdir>/patchlight/patchlight_oiio.so
+# (TIFF) and patchlight_exr.so (EXR).
+foreach(_ext tif exr)
+  set(_out_image "${_work}/installed.${_ext}")
+  run_step("installed patchlight writes a .${_ext} through its module" _out
+           "${CMAKE_COMMAND}" -E env --unset=PATCHLIGHT_OIIO_MODULE --unset=PATCHLIGHT_EXR_MODULE
+           "${_prefix}/bin/patchlight" render builtin:teapot --size 32x24 -q -o "${_out_image}")
+  expect_nonempty_file("${_out_image}" "the installed patchlight" _bytes)
+  message(STATUS "installed module: ${_out_image} (${_bytes} bytes) written through it")
+endforeach()
 run_step("ldd of the installed program" _ldd ldd "${_prefix}/bin/patchlight")
-string(FIND "${_ldd}" "OpenImageIO" _at)
-if(NOT _at EQUAL -1)
-  message(FATAL_ERROR "the installed patchlight links OpenImageIO:\n${_ldd}")
-endif()
-message(STATUS "installed module: ${_exr} (${_bytes} bytes) written through it")
+foreach(_lib OpenImageIO OpenEXR)
+  string(FIND "${_ldd}" "${_lib}" _at)
+  if(NOT _at EQUAL -1)
+    message(FATAL_ERROR "the installed patchlight links ${_lib}:\n${_ldd}")
+  endif()
+endforeach()

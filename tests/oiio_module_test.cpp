@@ -1,7 +1,9 @@
 // The OpenImageIO module: found and loaded in the build tree, refused with a one-line message
 // naming the file and the module when it is missing, never loaded (nor linked) by a program
-// that writes PNG, and EXR/TIFF still written through it.
+// that writes PNG or EXR (EXR goes through the OpenEXR module, render/io/exr_module.h), and
+// TIFF still written through it.
 #include "render/io/oiio_module.h"
+#include "render/io/exr_module.h"
 #include "render/io/image_io.h"
 #include "tests/test_output.h"
 
@@ -93,30 +95,50 @@ TEST(OiioModuleTest, AMissingOrForeignFileIsRefusedWithItsPath) {
             fs::read_symlink("/proc/self/exe").parent_path());
 }
 
-TEST(OiioModuleTest, WithoutTheModuleExrFailsAndPngWorks) {
-  const fs::path dir = FreshDir("oiio_module_cli");
-  const std::string render = std::string(kOiioModuleEnv)
-                                 .append("=")
-                                 .append(Q(dir / "none.so"))
-                                 .append(" ")
-                                 .append(Q(kProgram))
-                                 .append(" render builtin:teapot --size 24x16 -q -o ");
-  // EXR: non-zero exit, one line naming the output, the module and the variable; no file.
-  const fs::path exr = dir / "out.exr";
-  EXPECT_NE(RunShell(render + Q(exr), dir / "exr.log"), 0);
-  const std::string message = FileText(dir / "exr.log");
-  EXPECT_NE(message.find("cannot write " + Q(exr)), std::string::npos) << message;
-  EXPECT_NE(message.find(kOiioModuleFile), std::string::npos) << message;
-  EXPECT_NE(message.find(kOiioModuleEnv), std::string::npos) << message;
+// `variable`=none.so patchlight render ... -o (no module where the variable points).
+std::string RenderWithout(const char* variable, const fs::path& dir) {
+  return std::string(variable)
+      .append("=")
+      .append(Q(dir / "none.so"))
+      .append(" ")
+      .append(Q(kProgram))
+      .append(" render builtin:teapot --size 24x16 -q -o ");
+}
+
+// Non-zero exit, one line naming the output, the module and the variable; no file left.
+void ExpectRefused(const fs::path& dir, const std::string& render, const std::string& image,
+                   const char* moduleFile, const char* variable) {
+  SCOPED_TRACE(image);
+  const fs::path out = dir / image;
+  const fs::path log = dir / (image + ".log");
+  EXPECT_NE(RunShell(render + Q(out), log), 0);
+  const std::string message = FileText(log);
+  EXPECT_NE(message.find("cannot write " + Q(out)), std::string::npos) << message;
+  EXPECT_NE(message.find(moduleFile), std::string::npos) << message;
+  EXPECT_NE(message.find(variable), std::string::npos) << message;
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
-  EXPECT_FALSE(fs::exists(exr));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
-  // TIFF the same.
-  EXPECT_NE(RunShell(render + Q(dir / "out.tif"), dir / "tif.log"), 0);
-  EXPECT_FALSE(fs::exists(dir / "out.tif"));
-  // PNG needs no module.
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(log);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 0);
+}
+
+TEST(OiioModuleTest, WithoutTheModuleTiffFailsAndPngAndExrWork) {
+  const fs::path dir = FreshDir("oiio_module_cli");
+  const std::string render = RenderWithout(kOiioModuleEnv, dir);
+  ExpectRefused(dir, render, "out.tif", kOiioModuleFile, kOiioModuleEnv);
+  // PNG needs no module, EXR only the OpenEXR one.
   EXPECT_EQ(RunShell(render + Q(dir / "out.png"), dir / "png.log"), 0) << FileText(dir / "png.log");
   EXPECT_GT(fs::file_size(dir / "out.png"), 0u);
+  EXPECT_EQ(RunShell(render + Q(dir / "out.exr"), dir / "exr.log"), 0) << FileText(dir / "exr.log");
+  EXPECT_GT(fs::file_size(dir / "out.exr"), 0u);
+}
+
+TEST(OiioModuleTest, WithoutTheOpenExrModuleExrFailsAndTheRestWorks) {
+  const fs::path dir = FreshDir("oiio_module_cli_exr");
+  const std::string render = RenderWithout(kExrModuleEnv, dir);
+  ExpectRefused(dir, render, "out.exr", kExrModuleFile, kExrModuleEnv);
+  EXPECT_EQ(RunShell(render + Q(dir / "out.tif"), dir / "tif.log"), 0) << FileText(dir / "tif.log");
+  EXPECT_GT(fs::file_size(dir / "out.tif"), 0u);
 }
 
 TEST(OiioModuleTest, APngRenderNeitherLinksNorLoadsOpenImageIO) {
@@ -144,15 +166,31 @@ TEST(OiioModuleTest, APngRenderNeitherLinksNorLoadsOpenImageIO) {
   ASSERT_NE(loaded.find("libtbb"), std::string::npos) << "LD_DEBUG wrote no log";
   EXPECT_EQ(loaded.find("OpenImageIO"), std::string::npos);
   EXPECT_EQ(loaded.find(kOiioModuleFile), std::string::npos);
-  // The same program writes an EXR by loading the module (which brings OpenImageIO).
-  const std::string exr =
-      std::string("env -u ").append(kOiioModuleEnv).append(" ").append(traced("ex", "a.exr"));
-  ASSERT_EQ(RunShell(exr, dir / "exr.log"), 0) << FileText(dir / "exr.log");
-  std::string loadedExr;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().rfind("ex.", 0) == 0) loadedExr += FileText(e.path());
-  EXPECT_NE(loadedExr.find(kOiioModuleFile), std::string::npos);
-  EXPECT_NE(loadedExr.find("OpenImageIO"), std::string::npos);
+  // An EXR loads the OpenEXR module (and OpenEXR) found next to the program, not OpenImageIO;
+  // a TIFF loads this module (which brings OpenImageIO).
+  auto loadedFor = [&](const char* log, const char* image) {
+    const std::string command = std::string("env -u ")
+                                    .append(kOiioModuleEnv)
+                                    .append(" -u ")
+                                    .append(kExrModuleEnv)
+                                    .append(" ")
+                                    .append(traced(log, image));
+    EXPECT_EQ(RunShell(command, dir / (std::string(log) + "run.log")), 0)
+        << FileText(dir / (std::string(log) + "run.log"));
+    std::string text;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().rfind(std::string(log) + ".", 0) == 0)
+        text += FileText(e.path());
+    return text;
+  };
+  const std::string loadedExr = loadedFor("ex", "a.exr");
+  EXPECT_NE(loadedExr.find(kExrModuleFile), std::string::npos);
+  EXPECT_NE(loadedExr.find("libOpenEXR"), std::string::npos);
+  EXPECT_EQ(loadedExr.find("OpenImageIO"), std::string::npos);
+  EXPECT_EQ(loadedExr.find(kOiioModuleFile), std::string::npos);
+  const std::string loadedTiff = loadedFor("ti", "a.tif");
+  EXPECT_NE(loadedTiff.find(kOiioModuleFile), std::string::npos);
+  EXPECT_NE(loadedTiff.find("OpenImageIO"), std::string::npos);
 }
 
 TEST(OiioModuleTest, ExrAndTiffAreWrittenThroughIt) {

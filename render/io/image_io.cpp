@@ -1,7 +1,9 @@
-// Image output with atomic replacement: PNG natively (render/io/png_writer.h), EXR and TIFF, and
-// reading images, through the OpenImageIO module (render/io/oiio_module.h).
+// Image output with atomic replacement: PNG natively (render/io/png_writer.h), EXR through the
+// OpenEXR module (render/io/exr_module.h), TIFF and reading images through the OpenImageIO
+// module (render/io/oiio_module.h).
 #include "render/io/image_io.h"
 
+#include "render/io/exr_module.h"
 #include "render/io/image_encode.h"
 #include "render/io/oiio_module.h"
 #include "render/io/png_writer.h"
@@ -59,11 +61,19 @@ std::string FormatOf(const fs::path& path) {
   return "";
 }
 
-// EXR and TIFF go through OpenImageIO: the module, or null with the one-line refusal.
-const OiioModule* WriterModule(const std::string& path, std::string* error) {
+// TIFF goes through OpenImageIO: the module, or null with the one-line refusal.
+const OiioModule* TiffModule(const std::string& path, std::string* error) {
   std::string why;
   const OiioModule* module = LoadOiioModule(&why);
-  if (!module && error) *error = "cannot write '" + path + "': EXR and TIFF need " + why;
+  if (!module && error) *error = "cannot write '" + path + "': TIFF needs " + why;
+  return module;
+}
+
+// EXR goes through OpenEXR: the module, or null with the one-line refusal.
+const ExrModule* OpenExrModule(const std::string& path, std::string* error) {
+  std::string why;
+  const ExrModule* module = LoadExrModule(&why);
+  if (!module && error) *error = "cannot write '" + path + "': EXR needs " + why;
   return module;
 }
 
@@ -78,7 +88,8 @@ bool CanWriteImageFormat(const std::string& path, std::string* error) {
                "' (expected .png, .exr, .tif or .tiff)";
     return false;
   }
-  return format == "png" || WriterModule(path, error) != nullptr;
+  if (format == "openexr") return OpenExrModule(path, error) != nullptr;
+  return format == "png" || TiffModule(path, error) != nullptr;
 }
 
 bool WriteImage(const std::string& path, const Image& image, const ImageMetadata& metadata,
@@ -111,16 +122,22 @@ bool WriteImage(const std::string& path, const Image& image, const ImageMetadata
   if (!isFloat && options.bits != 8 && options.bits != 16)
     return fail("expected 8 or 16 bits per channel, got " + std::to_string(options.bits));
 
-  // EXR and TIFF go through OpenImageIO: load the module before creating anything, so a
-  // missing module leaves no file behind either.
-  const OiioModule* module = nullptr;
-  if (format != "png" && !(module = WriterModule(path, error))) return false;
+  // EXR goes through OpenEXR, TIFF through OpenImageIO: load the module before creating
+  // anything, so a missing module leaves no file behind either.
+  const ExrModule* exr = nullptr;
+  const OiioModule* tiff = nullptr;
+  if (isFloat && !(exr = OpenExrModule(path, error))) return false;
+  if (format == "tiff" && !(tiff = TiffModule(path, error))) return false;
   const std::string temp = TempPath(target);
   std::string why;
-  const bool ok = format == "png"
-                      ? WritePng(temp, image, metadata, options.bits, options.pngCompression,
-                                 options.threads, &why)
-                      : module->Write(temp, format, image, metadata, options.bits, &why);
+  bool ok = false;
+  if (format == "png")
+    ok = WritePng(temp, image, metadata, options.bits, options.pngCompression, options.threads,
+                  &why);
+  else if (isFloat)
+    ok = exr->Write(temp, image, metadata, &why);
+  else
+    ok = tiff->Write(temp, format, image, metadata, options.bits, &why);
   std::error_code ec;
   if (!ok) {
     fs::remove(temp, ec);

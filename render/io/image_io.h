@@ -1,8 +1,10 @@
 // patchlight — render: image files. PNG is written by patchlight itself (zlib,
-// render/io/png_writer.h); EXR, TIFF and every read go through OpenImageIO in patchlight's
-// OpenImageIO module, patchlight_oiio.so, loaded on first need (render/io/oiio_module.h), so a
-// program that writes only PNG never loads OpenImageIO. Without the module, EXR/TIFF writes and
-// reads fail with a one-line message naming the file and the module (non-zero exit in the CLI).
+// render/io/png_writer.h); EXR through OpenEXR's own library in patchlight's OpenEXR module,
+// patchlight_exr.so (render/io/exr_module.h); TIFF and every read go through OpenImageIO in
+// patchlight's OpenImageIO module, patchlight_oiio.so (render/io/oiio_module.h). Both modules
+// are loaded on first need, so a program that writes only PNG loads neither, and one that writes
+// EXR never loads OpenImageIO. Without its module, a write or read fails with a one-line message
+// naming the file and the module (non-zero exit in the CLI).
 //
 // Formats by extension (case-insensitive):
 //  - .exr: linear float RGBA, premultiplied (the EXR convention), then the image's AOV channels
@@ -26,9 +28,9 @@
 // and the frame's size as the texts kPngFullWidthKey and kPngFullHeightKey. Every read below
 // gives the offset and frame back in Image::x, y, fullWidth, fullHeight.
 //
-// Memory: the image is converted and written in strips of scanlines (kWriteStripRows; PNG:
-// kPngStripRows, a few strips per thread at a time), so writing needs a few MB beyond the
-// image itself, whatever its size.
+// Memory: the image is converted and written in strips of scanlines (TIFF: kWriteStripRows; PNG:
+// kPngStripRows, a few strips per thread at a time; EXR: OpenEXR's 16-row blocks, read straight
+// from the image's arrays), so writing needs a few MB beyond the image itself, whatever its size.
 //
 // Error contract: false plus a one-line message naming the path. A write goes to a temporary
 // file in the target folder that is renamed into place only when complete, so a failed write
@@ -98,7 +100,8 @@ std::vector<ImageAttribute> RenderAttributes(const RenderOptions& options, const
 bool IsFloatImagePath(const std::string& path);
 
 /// Whether WriteImage can write `path`'s format here, before any work is spent on the image:
-/// a known extension, and for EXR/TIFF the OpenImageIO module loaded (render/io/oiio_module.h).
+/// a known extension, and for EXR the OpenEXR module loaded (render/io/exr_module.h), for TIFF
+/// the OpenImageIO module (render/io/oiio_module.h).
 /// False with WriteImage's one-line message otherwise. PNG never loads the module.
 bool CanWriteImageFormat(const std::string& path, std::string* error);
 

@@ -1,7 +1,7 @@
 // patchlight — render/io: the OpenImageIO module. Debian's OpenImageIO pulls in hundreds of
 // shared libraries (OpenCV, ffmpeg, gdcm, ...) whose loading and static initializers would
 // dominate a short render (docs/performance.md has the figures), so no patchlight program
-// links it. What needs it — EXR and TIFF output, reading
+// links it. What needs it — TIFF output, reading
 // images (tests, comparisons), and drawing text (the error map's colour bar) — lives in a
 // separate shared object, patchlight_oiio.so (render/io/oiio/oiio_module_impl.cpp), that render
 // loads with dlopen on first need. PNG output does not need it (render/io/png_writer.h).
@@ -51,7 +51,9 @@ enum class TextAlignY { Baseline, Top, Bottom, Center };
 class OiioModule {
  public:
   /// Writes `image` to `path` as `format` ("openexr" or "tiff") with `bits` per channel (TIFF:
-  /// 8 or 16; EXR: always float, with the AOV channels). Writes `path` itself: the caller
+  /// 8 or 16; EXR: always float, with the AOV channels). WriteImage writes EXR through the
+  /// OpenEXR module instead (render/io/exr_module.h); this EXR writer stays as the reference
+  /// tests/exr_writer_test.cpp holds that one to. Writes `path` itself: the caller
   /// writes a temporary and renames it (image_io.h's contract). Everything else (metadata,
   /// encoding) as image_io.h describes.
   virtual bool Write(const std::string& path, const std::string& format, const Image& image,

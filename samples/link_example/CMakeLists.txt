@@ -14,7 +14,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 # Brings patchlight::surfaces, ::shading, ::render and the libraries they need (GLM, Eigen,
 # oneTBB, OpenSubdiv, zlib, nlohmann-json). Not OpenImageIO: the PNG this sample writes needs
-# none, and EXR/TIFF output loads patchlight's OpenImageIO module at run time.
+# none, and EXR/TIFF output loads patchlight's OpenEXR/OpenImageIO module at run time.
 find_package(patchlight 0.1 REQUIRED)
 
 add_executable(link_example link_example.cpp)
