@@ -99,8 +99,9 @@ std::string DefaultOutput(const std::string& model) {
 
 // What the output format can hold, checked before the render: AOVs and float data need EXR;
 // --bits chooses 8 or 16 bits for PNG and TIFF, and EXR is always 32-bit float. The format is
-// known and, for EXR and TIFF, OpenImageIO's module loads: refused now rather than after the
-// render. The error mode's colour bar needs the module for its text too.
+// known and its module loads (EXR: the OpenEXR module, TIFF: the OpenImageIO module): refused
+// now rather than after the render. The error mode's colour bar needs the OpenImageIO module for
+// its text too.
 bool CheckOutputFormat(const std::string& output, const RenderOptions& options,
                        std::optional<int> bits, ImageWriteOptions* writeOptions,
                        std::string* error) {
