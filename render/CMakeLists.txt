@@ -9,6 +9,8 @@ target_sources(render PRIVATE
   rasterizer.cpp
   film.cpp
   sample_shading.cpp
+  shading_setup.cpp
+  shading_points.cpp  # Highway: compiled once per instruction set, picked at run time
   exact_hits.cpp
   renderer.cpp
 )
@@ -39,9 +41,12 @@ target_sources(render PRIVATE
   filters.cpp
 )
 set_source_files_properties(filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The phong mode's world-space kernel repeats the scalar rule's operations in its order
+# (shading_points.h): no fused multiply-adds.
+set_source_files_properties(shading_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
-  PRIVATE patchlight_warnings TBB::tbb
+  PRIVATE patchlight_warnings TBB::tbb hwy::hwy
   PRIVATE nlohmann_json::nlohmann_json)
 
 # io/: images without OpenImageIO at startup: the native PNG writer (zlib), and the loader

@@ -112,6 +112,7 @@ struct ShadingScratch {
   std::vector<glm::dvec2> uv;
   std::vector<glm::dvec3> targets;  ///< per shading point: its samples' mean (x, y, depth)
   std::vector<SurfaceSample> eval;
+  std::vector<glm::vec3> lit;  ///< phong: per shading point, its colour
 };
 
 /// Colours every hit sample of `samples` (un-premultiplied; kNoHit samples get 0).

@@ -7,6 +7,8 @@
 
 #include "shading/phong.h"
 
+#include "shading/phong_batch.h"
+
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
@@ -15,10 +17,6 @@
 
 namespace patchlight {
 namespace {
-
-// A light closer than this to the shaded point has no defined direction L; it contributes
-// nothing rather than a NaN from normalizing a zero vector.
-constexpr float kMinLightDistance = 1e-12f;
 
 // Hermite smoothstep (RenderMan / GLSL): 0 below e0, 1 at or above e1, 3t² − 2t³ between.
 // Written with the two comparisons first so e0 == e1 is a hard step, never a division by zero.
