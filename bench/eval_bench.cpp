@@ -1,8 +1,9 @@
 // Evaluation kernels, in points per second: position + derivatives + exact normal of the
 // teapot's bicubic patches (the shading pass's hot call), the vector kernels per instruction
-// set and patch kind, and the Phong model per point.
+// set and patch kind, and the Phong model per point (scalar, and batched per instruction set).
 // Timing lives here, never in ctest. Run: build/release/bench/patchlight_bench
 #include "shading/phong.h"
+#include "shading/phong_batch.h"
 #include "surfaces/bezier_kernels.h"
 #include "surfaces/builtin_models.h"
 
@@ -128,19 +129,31 @@ void BM_BezierKernel(benchmark::State& state, std::int64_t target, std::string k
   return true;
 }();
 
-void BM_PhongShade(benchmark::State& state) {
-  Material material;
+// A key point light and a fill directional light, plastic (the default scene's kind), at 1024
+// points of a gently curved sheet.
+std::vector<Light> PhongBenchLights() {
   std::vector<Light> lights(2);
   lights[0].position = glm::vec3(-4.0f, -6.0f, 8.0f);
   lights[1].type = LightType::Directional;
   lights[1].direction = glm::normalize(glm::vec3(-1.0f, 1.0f, 0.5f));
   lights[1].intensity = glm::vec3(0.3f);
+  return lights;
+}
+
+std::vector<ShadingPoint> PhongBenchPoints() {
   std::vector<glm::dvec2> uv = RandomUV(1024);
   std::vector<ShadingPoint> points(uv.size());
   for (size_t k = 0; k < uv.size(); ++k) {
     glm::vec3 n = glm::normalize(glm::vec3(uv[k].x - 0.5, uv[k].y - 0.5, 1.0));
     points[k] = {glm::vec3(uv[k].x, uv[k].y, 0.0), n, glm::normalize(glm::vec3(0.2f, -0.3f, 1.0f))};
   }
+  return points;
+}
+
+void BM_PhongShade(benchmark::State& state) {
+  Material material;
+  const std::vector<Light> lights = PhongBenchLights();
+  const std::vector<ShadingPoint> points = PhongBenchPoints();
   for (auto _ : state) {
     glm::vec3 sum(0.0f);
     for (const ShadingPoint& p : points) sum += Shade(p, material, lights, glm::vec3(0.2f));
@@ -149,6 +162,37 @@ void BM_PhongShade(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * int64_t(points.size()));
 }
 BENCHMARK(BM_PhongShade);
+
+// The same points through ShadeBatch (shading/phong_batch.h) on one Highway target, from the
+// rows the shading pass hands it.
+void BM_PhongShadeBatch(benchmark::State& state, std::int64_t target) {
+  hwy::SetSupportedTargetsForTest(target);
+  Material material;
+  std::vector<PreparedLight> lights;
+  for (const Light& l : PhongBenchLights()) lights.push_back(PrepareLight(l));
+  const std::vector<ShadingPoint> points = PhongBenchPoints();
+  const size_t n = points.size();
+  std::vector<float> rows(kShadingRows * n), rgb(3 * n);
+  for (size_t k = 0; k < n; ++k) {
+    const ShadingPoint& p = points[k];
+    const float v[kShadingRows] = {p.P.x, p.P.y, p.P.z, p.N.x, p.N.y, p.N.z, p.V.x, p.V.y, p.V.z};
+    for (int c = 0; c < kShadingRows; ++c) rows[c * n + k] = v[c];
+  }
+  for (auto _ : state) {
+    ShadeBatch(rows.data(), n, n, material, lights, glm::vec3(0.2f), rgb.data(), n);
+    benchmark::DoNotOptimize(rgb.data());
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(n));
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+const bool kPhongBatchBenchmarks = [] {
+  for (std::int64_t target : detail::PhongBatchTargets()) {
+    const std::string name = "BM_PhongShadeBatch/" + detail::PhongBatchTargetName(target);
+    benchmark::RegisterBenchmark(name.c_str(), BM_PhongShadeBatch, target);
+  }
+  return true;
+}();
 
 }  // namespace
 }  // namespace patchlight
