@@ -340,12 +340,14 @@ void ShadePhongGroup(const TileSamples& samples, const PatchGroup& g, const Shad
                          .backward = -setup.camera->Forward(),
                          .orthographic = setup.camera->Orthographic(),
                          .flipNormals = g.object.flipNormals};
-  sc.lit.resize(sc.eval.size());
-  LightSamples(sc.eval, frame, g.material, setup.lights, setup.scene->ambient, sc.lit.data());
-  if (everySample) {
-    for (size_t i = 0; i < g.samples.size(); ++i) colour[g.samples[i]] = sc.lit[i];
+  if (everySample) {  // straight to the samples
+    LightSamples(sc.eval, frame, g.material, setup.lights, setup.scene->ambient, g.samples.data(),
+                 colour.data());
     return;
   }
+  sc.lit.resize(sc.eval.size());
+  LightSamples(sc.eval, frame, g.material, setup.lights, setup.scene->ambient, nullptr,
+               sc.lit.data());
   for (size_t i = 0; i < sc.lit.size(); ++i) colour[g.samples[sc.runStart[i]]] = sc.lit[i];
   SpreadRuns(g.samples, sc.runStart, colour);
 }

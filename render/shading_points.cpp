@@ -146,7 +146,8 @@ ShadingPoint ShadingPointOf(const SurfaceSample& s, const WorldFrame& f) {
 }  // namespace detail
 
 void LightSamples(std::span<const SurfaceSample> eval, const WorldFrame& frame, const Material& m,
-                  std::span<const PreparedLight> lights, glm::vec3 ambient, glm::vec3* colour) {
+                  std::span<const PreparedLight> lights, glm::vec3 ambient,
+                  const std::uint32_t* where, glm::vec3* colour) {
   constexpr std::size_t kBatch = detail::kShadingPointsMaxBatch;
   constexpr std::size_t kStride = detail::kShadingPointsStride;
   alignas(64) float points[kShadingRows * kStride];
@@ -159,7 +160,7 @@ void LightSamples(std::span<const SurfaceSample> eval, const WorldFrame& frame, 
       glm::vec3 c(rgb[k], rgb[kStride + k], rgb[2 * kStride + k]);
       for (int i = 0; i < 3; ++i)
         if (!std::isfinite(c[i])) c[i] = 0.0f;
-      colour[first + k] = c;
+      colour[where ? where[first + k] : first + k] = c;
     }
   }
 }

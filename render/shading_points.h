@@ -39,10 +39,12 @@ struct WorldFrame {
   bool flipNormals = false;
 };
 
-/// Colours samples eval[0..n) of one object with material `m` (colour[k], non-finite channels
-/// set to 0). Equal, within ShadeBatch's bound, to Shade at ShadingPointOf of each sample.
+/// Colours samples eval[0..n) of one object with material `m` into colour[where[k]]
+/// (colour[k] when `where` is null), non-finite channels set to 0. Equal, within ShadeBatch's
+/// bound, to Shade at ShadingPointOf of each sample.
 void LightSamples(std::span<const SurfaceSample> eval, const WorldFrame& frame, const Material& m,
-                  std::span<const PreparedLight> lights, glm::vec3 ambient, glm::vec3* colour);
+                  std::span<const PreparedLight> lights, glm::vec3 ambient,
+                  const std::uint32_t* where, glm::vec3* colour);
 
 namespace detail {
 

@@ -134,12 +134,15 @@ TEST(ShadingPointsTest, LightSamplesIsShadeAtTheScalarPoints) {
   const float powBound = float(kShadeBatchPowError) * (0.85f + 0.22f) * m.ks;
   const WorldFrame f = Frames()[1];  // perspective, flipped
   const std::vector<SurfaceSample> samples = Samples(600, 5, glm::dvec3(100.0));
-  std::vector<glm::vec3> colour(samples.size());
-  LightSamples(samples, f, m, lights, ambient, colour.data());
+  // Scattered as the pass does: sample k's colour to colour[where[k]] (reversed here).
+  std::vector<std::uint32_t> where(samples.size());
+  for (size_t k = 0; k < where.size(); ++k) where[k] = std::uint32_t(where.size() - 1 - k);
+  std::vector<glm::vec3> colour(samples.size(), glm::vec3(-1.0f));
+  LightSamples(samples, f, m, lights, ambient, where.data(), colour.data());
   for (size_t k = 0; k < samples.size(); ++k) {
     const glm::vec3 expected = Shade(detail::ShadingPointOf(samples[k], f), m, lights, ambient);
     for (int c = 0; c < 3; ++c)
-      ASSERT_LE(std::abs(colour[k][c] - expected[c]),
+      ASSERT_LE(std::abs(colour[where[k]][c] - expected[c]),
                 powBound + 8.0f * 1.2e-7f * std::abs(expected[c]))
           << "point " << k << " channel " << c;
   }
