@@ -44,6 +44,12 @@ set_source_files_properties(filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract
 # The phong mode's world-space kernel repeats the scalar rule's operations in its order
 # (shading_points.h): no fused multiply-adds.
 set_source_files_properties(shading_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The film's separable resolve, one kernel per instruction set (Highway), the same bits on each:
+# no FMA contraction.
+target_sources(render PRIVATE
+  film_kernels.cpp
+)
+set_source_files_properties(film_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
   PRIVATE patchlight_warnings TBB::tbb hwy::hwy
