@@ -4,7 +4,8 @@
 // it — unless RenderOptions::shade asks for every sample at its own (u,v), which the mesh modes
 // always do. Each group is evaluated with one batched PatchSet::Evaluate call, and the exact normal
 // is carried to world space by the inverse transpose of worldFromObject, flipped for
-// SceneObject::flipNormals, and turned toward the viewer (two-sided lighting) before Shade().
+// SceneObject::flipNormals, and turned toward the viewer (two-sided lighting) before Shade();
+// the phong mode does these steps and the lighting in vector batches (render/shading_points.h).
 //
 // The mesh modes shade from a NormalMesh of each object (surfaces/mesh_normals.h, level N per
 // patch, one normal method), built once per render: the fine dicing still decides visibility,

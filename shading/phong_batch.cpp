@@ -102,7 +102,8 @@ HWY_INLINE void AddLight(D d, const PreparedLight& light, const MaterialTerms& t
       const V cosTheta = Dot(hn::Neg(lx), hn::Neg(ly), hn::Neg(lz), hn::Set(d, light.axis.x),
                              hn::Set(d, light.axis.y), hn::Set(d, light.axis.z));
       V edge = Smoothstep(d, light.cosOuter, light.cosInner, cosTheta);
-      if (light.exponent != 0.0f) {
+      // The power only where some lane is inside the cone (elsewhere edge ≤ 0 stays).
+      if (light.exponent != 0.0f && !hn::AllTrue(d, hn::Le(edge, zero))) {
         const V powered = hn::Mul(edge, Pow(d, MaxZero(d, cosTheta), hn::Set(d, light.exponent)));
         edge = hn::IfThenElse(hn::Le(edge, zero), edge, powered);
       }
@@ -114,7 +115,9 @@ HWY_INLINE void AddLight(D d, const PreparedLight& light, const MaterialTerms& t
   live = hn::And(live, hn::Lt(zero, LdotN));
 
   V spec = zero;
-  if (t.ks != 0.0f) {
+  // A block that this light leaves wholly dark (behind the surface, outside the cone) skips
+  // the power: its lanes add +0 whatever spec is.
+  if (t.ks != 0.0f && !hn::AllFalse(d, live)) {
     const V n = hn::Set(d, t.n);
     if (!t.blinn) {
       // R = (2·L·N)·N − L; spec = max(0, R·V)^n.
@@ -122,7 +125,10 @@ HWY_INLINE void AddLight(D d, const PreparedLight& light, const MaterialTerms& t
       const V rx = hn::Sub(hn::Mul(s, p.nx), lx);
       const V ry = hn::Sub(hn::Mul(s, p.ny), ly);
       const V rz = hn::Sub(hn::Mul(s, p.nz), lz);
-      spec = Pow(d, MaxZero(d, Dot(rx, ry, rz, p.vx, p.vy, p.vz)), n);
+      const V rv = Dot(rx, ry, rz, p.vx, p.vy, p.vz);
+      // Where R·V ≤ 0 the power is 0^n = 0 (unless n = 0): skip it if no lit lane has R·V > 0.
+      if (t.n == 0.0f || !hn::AllFalse(d, hn::And(live, hn::Lt(zero, rv))))
+        spec = Pow(d, MaxZero(d, rv), n);
     } else {
       // H = L + V; spec = max(0, N·H / |H|)^n where |H| > 0.
       const V hx = hn::Add(lx, p.vx), hy = hn::Add(ly, p.vy), hz = hn::Add(lz, p.vz);
