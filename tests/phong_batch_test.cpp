@@ -17,6 +17,7 @@
 #include <hwy/targets.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -81,6 +82,12 @@ std::vector<ShadingPoint> RandomPoints(size_t count, unsigned seed) {
     if (glm::dot(p.N, p.V) < 0.0f) p.N = -p.N;
     points.push_back(p);
   }
+  // Sorted by the normal's direction, so that runs of neighbours (whole vector blocks) face
+  // away from a light or its highlight together, as a pixel's samples do: the blocks a light
+  // leaves dark, whose power ShadeBatch skips, are compared too.
+  std::sort(points.begin(), points.end(), [](const ShadingPoint& a, const ShadingPoint& b) {
+    return a.N.z + 0.5f * a.N.x < b.N.z + 0.5f * b.N.x;
+  });
   // A point exactly at the point light below: no direction, no contribution.
   points[count / 2].P = {1.0f, 2.0f, 3.0f};
   return points;
