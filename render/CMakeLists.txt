@@ -9,6 +9,8 @@ target_sources(render PRIVATE
   rasterizer.cpp
   film.cpp
   sample_shading.cpp
+  shading_setup.cpp
+  shading_points.cpp  # Highway: compiled once per instruction set, picked at run time
   exact_hits.cpp
   renderer.cpp
 )
@@ -39,6 +41,9 @@ target_sources(render PRIVATE
   filters.cpp
 )
 set_source_files_properties(filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The phong mode's world-space kernel repeats the scalar rule's operations in its order
+# (shading_points.h): no fused multiply-adds.
+set_source_files_properties(shading_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The film's separable resolve, one kernel per instruction set (Highway), the same bits on each:
 # no FMA contraction.
 target_sources(render PRIVATE

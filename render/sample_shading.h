@@ -4,7 +4,8 @@
 // it — unless RenderOptions::shade asks for every sample at its own (u,v), which the mesh modes
 // always do. Each group is evaluated with one batched PatchSet::Evaluate call, and the exact normal
 // is carried to world space by the inverse transpose of worldFromObject, flipped for
-// SceneObject::flipNormals, and turned toward the viewer (two-sided lighting) before Shade().
+// SceneObject::flipNormals, and turned toward the viewer (two-sided lighting) before Shade();
+// the phong mode does these steps and the lighting in vector batches (render/shading_points.h).
 //
 // The mesh modes shade from a NormalMesh of each object (surfaces/mesh_normals.h, level N per
 // patch, one normal method), built once per render: the fine dicing still decides visibility,
@@ -112,6 +113,7 @@ struct ShadingScratch {
   std::vector<glm::dvec2> uv;
   std::vector<glm::dvec3> targets;  ///< per shading point: its samples' mean (x, y, depth)
   std::vector<SurfaceSample> eval;
+  std::vector<glm::vec3> lit;  ///< phong: per shading point, its colour
 };
 
 /// Colours every hit sample of `samples` (un-premultiplied; kNoHit samples get 0).
