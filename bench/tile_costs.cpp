@@ -15,8 +15,9 @@
 //   OUT_PREFIX.patches.csv  patch,tx0,ty0,tx1,ty1,micropolygons  (tiles reached, inclusive;
 //                           tx0 > tx1 for a patch culled or reaching no tile)
 //   OUT_PREFIX.summary.csv  key,value: the scene's fixed costs in seconds (load: scene file and
-//                           models; setup: Render's work outside dicing and the tile pass, i.e.
-//                           framing, lights, binning, image allocation; dice; write_png: encoding
+//                           models; setup: Render's work outside the tile pass, i.e. framing,
+//                           lights, bounding and binning, image allocation; dice (done inside the
+//                           tile pass, taken out of the tiles' costs); write_png: encoding
 //                           and writing the 8-bit PNG, what rank 0 does once), the tile pass's
 //                           wall time, Render's wall and CPU seconds, the fixed steps' CPU
 //                           seconds (*_cpu_seconds), image size, spp, tile size, filter
@@ -35,8 +36,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/resource.h>
@@ -121,10 +124,16 @@ std::optional<ResolvedRender> LoadScene(const Args& a, std::string* error) {
     file->objects.push_back(only);
   }
   std::vector<std::shared_ptr<const PatchSet>> surfaces;
+  // One load per (model, scheme), shared by the objects naming it, as the command line does.
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const PatchSet>> loaded;
   for (const ObjectDesc& desc : file->objects) {
-    LoadedModel model = LoadModel(desc.model, ModelLoadOptions{.scheme = desc.scheme}, error);
-    if (!model.surface) return std::nullopt;
-    surfaces.push_back(model.surface);
+    std::shared_ptr<const PatchSet>& shared = loaded[{desc.model, desc.scheme}];
+    if (!shared) {
+      LoadedModel model = LoadModel(desc.model, ModelLoadOptions{.scheme = desc.scheme}, error);
+      if (!model.surface) return std::nullopt;
+      shared = model.surface;
+    }
+    surfaces.push_back(shared);
   }
   RenderSettings settings = file->settings;
   settings.width = a.width;
@@ -182,14 +191,21 @@ int Run(const Args& a) {
     wall.push_back(s.totalSeconds);
     dice.push_back(s.diceSeconds);
     pass.push_back(s.tilesSeconds);
-    setup.push_back(s.totalSeconds - s.diceSeconds - s.tilesSeconds);
+    // Patches are diced inside the tile pass, by the first tile that needs each: the map keeps
+    // dicing apart (dice_seconds, shared out by micropolygons over the tiles a patch reaches),
+    // so a tile's cost is its rasterize, shade and filter steps, and the set-up is what Render
+    // did outside the tile pass (bounding and binning the patches among it).
+    setup.push_back(s.totalSeconds - s.tilesSeconds);
     tileSeconds.resize(s.tileCosts.size());
     tileCpu.resize(s.tileCosts.size());
     double sumTileCpu = 0.0;
     for (size_t t = 0; t < s.tileCosts.size(); ++t) {
-      tileSeconds[t].push_back(s.tileCosts[t].seconds);
-      tileCpu[t].push_back(s.tileCosts[t].cpuSeconds);
-      sumTileCpu += s.tileCosts[t].cpuSeconds;
+      const TileCost& c = s.tileCosts[t];
+      // The thread's CPU time has no dicing split of its own: dicing's share of the wall time.
+      const double diceShare = c.seconds > 0.0 ? std::min(1.0, c.diceSeconds / c.seconds) : 0.0;
+      tileSeconds[t].push_back(c.seconds - c.diceSeconds);
+      tileCpu[t].push_back(c.cpuSeconds * (1.0 - diceShare));
+      sumTileCpu += c.cpuSeconds * (1.0 - diceShare);
     }
     fixedCpu.push_back(cpu.back() - sumTileCpu);
     const Clock::time_point tw = Clock::now();

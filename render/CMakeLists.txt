@@ -10,6 +10,7 @@ target_sources(render PRIVATE
   film.cpp
   sample_shading.cpp
   exact_hits.cpp
+  patch_table.cpp
   renderer.cpp
 )
 # scene/: scene files (JSON), layered render settings, the framing of a scene that names no

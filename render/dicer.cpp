@@ -116,6 +116,21 @@ void ClassifyTriangles(const PatchTrim& trim, const DiceOptions& options, DicedP
   }
 }
 
+// True when ChooseRates would give every edge and inner rate 1 whatever the surface inside the
+// bound: a patch far smaller than a pixel, diced at the minimum without measuring it. Every
+// point of the patch projects into the bound's rectangle (all of it in front of the eye, with
+// room for rounding), so on each measured polyline of 9 points a segment is at most the
+// rectangle's diagonal d and a second difference at most 2d: the length's rate
+// ceil(8d / shadingRate) and the flatness rate ceil(8·sqrt(2d / (8·flatness))) are both 1 once
+// 8d ≤ shadingRate / 2 and d ≤ flatness / 32 (half of what they need, against rounding).
+bool MinimumRatesSuffice(const PatchScreenBound& b, const DiceOptions& options) {
+  if (options.uniformRate > 0 || options.maxRate < 1 || b.empty || b.inFront < 8) return false;
+  if (!(b.zmin > 2.0 * options.nearDepth)) return false;
+  const double d = std::hypot(b.x1 - b.x0, b.y1 - b.y0);
+  if (!(8.0 * d <= 0.5 * options.shadingRate)) return false;
+  return options.flatness <= 0.0 || d <= options.flatness / 32.0;
+}
+
 }  // namespace
 
 int EdgeRate(std::span<const glm::dvec3> raster, const DiceOptions& options) {
@@ -199,26 +214,40 @@ void ChooseRates(const PatchSet& surface, int patch, const glm::dmat4& worldFrom
   }
 }
 
-bool CullPatch(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
-               const Camera& camera, const DiceOptions& options) {
+PatchScreenBound BoundPatchOnScreen(const PatchSet& surface, int patch,
+                                    const glm::dmat4& worldFromObject, const Camera& camera,
+                                    const DiceOptions& options) {
+  PatchScreenBound s;
   const Bounds3 b = surface.PatchBounds(patch);
-  if (b.Empty()) return true;
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  int inFront = 0;
+  if (b.Empty()) return s;
+  s.empty = false;
+  s.x0 = s.y0 = s.zmin = 1e300;
+  s.x1 = s.y1 = s.zmax = -1e300;
   for (int k = 0; k < 8; ++k) {
     const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
                        (k & 4) ? b.max.z : b.min.z);
     const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, q));
+    s.zmin = std::min(s.zmin, r.z), s.zmax = std::max(s.zmax, r.z);
     if (r.z > options.nearDepth) {
-      ++inFront;
-      x0 = std::min(x0, r.x), x1 = std::max(x1, r.x);
-      y0 = std::min(y0, r.y), y1 = std::max(y1, r.y);
+      ++s.inFront;
+      s.x0 = std::min(s.x0, r.x), s.x1 = std::max(s.x1, r.x);
+      s.y0 = std::min(s.y0, r.y), s.y1 = std::max(s.y1, r.y);
     }
   }
-  if (inFront == 0) return true;
-  if (inFront < 8) return false;  // straddles the eye plane: x, y bounds mean nothing
+  return s;
+}
+
+bool CullBound(const PatchScreenBound& s, const Camera& camera, const DiceOptions& options) {
+  if (s.empty || s.inFront == 0) return true;
+  if (s.inFront < 8) return false;  // straddles the eye plane: x, y bounds mean nothing
   const double m = options.margin;
-  return x1 < -m || y1 < -m || x0 > camera.Width() + m || y0 > camera.Height() + m;
+  return s.x1 < -m || s.y1 < -m || s.x0 > camera.Width() + m || s.y0 > camera.Height() + m;
+}
+
+bool CullPatch(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
+               const Camera& camera, const DiceOptions& options) {
+  return CullBound(BoundPatchOnScreen(surface, patch, worldFromObject, camera, options), camera,
+                   options);
 }
 
 bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4& worldFromObject,
@@ -226,7 +255,9 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
   *out = DicedPatch{};
   out->object = object;
   out->patch = patch;
-  if (options.cull && CullPatch(surface, patch, worldFromObject, camera, options)) return false;
+  const PatchScreenBound bound =
+      BoundPatchOnScreen(surface, patch, worldFromObject, camera, options);
+  if (options.cull && CullBound(bound, camera, options)) return false;
   // Trimmed away whole: not diced (whatever options.cull says: this is what the surface is,
   // not a visibility shortcut). Wholly inside: diced and drawn as an untrimmed patch.
   const PatchTrim* trim = surface.Trim(patch);
@@ -238,7 +269,14 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
         TrimRegion::In)
       trim = nullptr;
   }
-  ChooseRates(surface, patch, worldFromObject, camera, options, &out->edgeRates, &out->innerRates);
+  if (MinimumRatesSuffice(bound, options)) {
+    const bool quad = surface.Domain(patch) == PatchDomain::Quad;
+    out->edgeRates = {1, 1, 1, quad ? 1 : 0};
+    out->innerRates = {1, 1};
+  } else {
+    ChooseRates(surface, patch, worldFromObject, camera, options, &out->edgeRates,
+                &out->innerRates);
+  }
   const PatchDomain domain = surface.Domain(patch);
   Tessellation tess = TessellateDomain(domain, out->edgeRates, out->innerRates);
 

@@ -107,7 +107,28 @@ void ChooseRates(const PatchSet& surface, int patch, const glm::dmat4& worldFrom
                  const Camera& camera, const DiceOptions& options, std::array<int, 4>* edgeRates,
                  std::array<int, 2>* innerRates);
 
-/// True when the patch's conservative bounds lie wholly outside the view (or behind the eye).
+/// A patch's conservative bounds on screen before it is diced: the corners of its PatchBounds
+/// box, placed by worldFromObject and projected. Depth is affine in the world point, so
+/// [zmin, zmax] holds the depth of every point of the patch; when every corner is in front of
+/// the eye (inFront == 8) the raster rectangle holds every point's projection too (a convex
+/// box projects into the hull of its projected corners).
+struct PatchScreenBound {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< raster bounds of the in-front corners
+  double zmin = 0, zmax = 0;              ///< depth range of all eight corners
+  int inFront = 0;                        ///< corners deeper than DiceOptions::nearDepth
+  bool empty = true;                      ///< PatchBounds was empty (a patch with no surface)
+};
+
+/// The patch's PatchScreenBound (what CullPatch decides from).
+PatchScreenBound BoundPatchOnScreen(const PatchSet& surface, int patch,
+                                    const glm::dmat4& worldFromObject, const Camera& camera,
+                                    const DiceOptions& options);
+
+/// True when `bound` lies wholly outside the view grown by options.margin, or behind the eye.
+bool CullBound(const PatchScreenBound& bound, const Camera& camera, const DiceOptions& options);
+
+/// True when the patch's conservative bounds lie wholly outside the view (or behind the eye):
+/// CullBound of BoundPatchOnScreen.
 bool CullPatch(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
                const Camera& camera, const DiceOptions& options);
 

@@ -248,6 +248,15 @@ int PixelIndex(float x, float lo, float hi) {
   return int(std::floor(std::clamp(x, lo, hi)));
 }
 
+// The chunk culling bound (RasterizePatch): no sample of micropolygons with vertex depths in
+// [z0, z1] is nearer than this. Increasing in z0 and decreasing in z1.
+float OcclusionLimit(float z0, float z1) {
+  // No sample of the chunk is nearer than z0 by more than the barycentric slack lets the
+  // interpolation stray outside [z0, z1] (3·slack·(z1 − z0)), plus float rounding of the
+  // interpolation (a few ulp of z; 1e-5·z is ~80 ulp).
+  return z0 - 3.0f * kInsideSlack * (z1 - z0) - 1e-5f * std::abs(z0);
+}
+
 void MarkStale(TileSamples& ts, int i0, int i1, int j0, int j1) {
   constexpr int kB = TileSamples::kOcclusionBlock;
   for (int bj = j0 / kB; bj <= j1 / kB; ++bj)
@@ -255,6 +264,41 @@ void MarkStale(TileSamples& ts, int i0, int i1, int j0, int j1) {
 }
 
 }  // namespace
+
+bool PatchHidden(TileSamples& ts, float x0, float y0, float x1, float y1, float zlo, float zhi) {
+  const SampleRegion& r = ts.region;
+  const float fx0 = float(r.x0), fy0 = float(r.y0);
+  const float fx1 = float(r.x0 + r.width), fy1 = float(r.y0 + r.height);
+  // RasterizePatch skips every chunk of such a patch here: their bounds lie in the rectangle.
+  if (x1 < fx0 || y1 < fy0 || x0 >= fx1 || y0 >= fy1) return true;
+  const int i0 = PixelIndex(x0, fx0, fx1) - r.x0;
+  const int i1 = std::min(r.width - 1, PixelIndex(x1, fx0, fx1) - r.x0);
+  const int j0 = PixelIndex(y0, fy0, fy1) - r.y0;
+  const int j1 = std::min(r.height - 1, PixelIndex(y1, fy0, fy1) - r.y0);
+  if (i0 > i1 || j0 > j1) return true;
+  // No sample of a micropolygon with vertex depths in [c.z0, c.z1] is nearer than
+  // OcclusionLimit(c.z0, c.z1) (what chunk culling rests on); with zlo ≤ c.z0 and c.z1 ≤ zhi that
+  // is at least this (monotonic), less 1e-6·z (~16 ulp) for the rounding of the two evaluations.
+  const float zLimit = OcclusionLimit(zlo, zhi) - 1e-6f * std::abs(zlo);
+  // Every sample under the rectangle (where all of the patch's samples lie) at most zLimit:
+  // then none passes the depth test. A block's bound decides it when it can; otherwise the
+  // samples of the rectangle's part of the block do (finer than chunk culling's whole blocks,
+  // which matters for patches of a few pixels).
+  const int spp = r.SamplesPerPixel();
+  constexpr int kB = TileSamples::kOcclusionBlock;
+  for (int bj = j0 / kB; bj <= j1 / kB; ++bj) {
+    for (int bi = i0 / kB; bi <= i1 / kB; ++bi) {
+      if (ts.blockMaxDepth[size_t(bj) * ts.blocksX + bi] <= zLimit) continue;
+      const int pi0 = std::max(i0, bi * kB), pi1 = std::min(i1, bi * kB + kB - 1);
+      const int pj1 = std::min(j1, bj * kB + kB - 1);
+      for (int j = std::max(j0, bj * kB); j <= pj1; ++j)
+        if (!(MaxDepth(&ts.depth[(size_t(j) * r.width + pi0) * spp], (pi1 - pi0 + 1) * spp) <=
+              zLimit))
+          return false;
+    }
+  }
+  return true;
+}
 
 int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, TileSamples& ts) {
   const SampleRegion& r = ts.region;
@@ -279,10 +323,7 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
     const int cj1 = std::min(r.height - 1, PixelIndex(c.y1, fy0, fy1) - r.y0);
     if (ci0 > ci1 || cj0 > cj1) continue;
     if (ts.occlusionCulling) {
-      // No sample of the chunk is nearer than z0 by more than the barycentric slack lets the
-      // interpolation stray outside [z0, z1] (3·slack·(z1 − z0)), plus float rounding of the
-      // interpolation (a few ulp of z; 1e-5·z is ~80 ulp).
-      const float zLimit = c.z0 - 3.0f * kInsideSlack * (c.z1 - c.z0) - 1e-5f * std::abs(c.z0);
+      const float zLimit = OcclusionLimit(c.z0, c.z1);
       if (Hidden(ts, ci0, ci1, cj0, cj1, zLimit)) continue;
       MarkStale(ts, ci0, ci1, cj0, cj1);
     }

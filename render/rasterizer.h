@@ -70,6 +70,17 @@ struct TileSamples {
 /// order (the same for every tile), so depth ties always resolve the same way.
 std::vector<uint32_t> FrontToBack(std::span<const DicedPatch> patches);
 
+/// Occlusion culling of a whole patch before it is diced (render/patch_table.h): true when no
+/// micropolygon of a patch whose vertices all project into [x0,x1]×[y0,y1] (raster, in front
+/// of the eye) at depths in [zlo, zhi] can pass the depth test anywhere in `samples` — every
+/// sample under the rectangle already holds a nearer depth, or the rectangle misses the tile.
+/// Exact on the ground chunk culling stands on: every sample such a patch could write lies in
+/// a pixel of the rectangle, no nearer than the limit chunk culling uses for its chunks'
+/// depth ranges (within [zlo, zhi]), so it fails the depth test now and at any later point of
+/// the tile (depths only decrease), and the patch writes nothing.
+bool PatchHidden(TileSamples& samples, float x0, float y0, float x1, float y1, float zlo,
+                 float zhi);
+
 /// Rasterizes the micropolygons of `patch` that overlap the tile into `samples`, tagging hits
 /// with `id`. Micropolygons with a vertex at depth ≤ nearDepth are skipped. Returns the number of
 /// micropolygons whose bounds overlapped the tile.

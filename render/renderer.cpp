@@ -1,5 +1,6 @@
-// The pipeline: validate, set up (frame), dice, bin into tiles, the tile pass in parallel
-// (rasterize, shade, filter), then the depth range; the heat map is a later step.
+// The pipeline: validate, set up (frame), bound every patch and bin it into tiles, the tile pass
+// in parallel (dice what the tile needs, rasterize, shade, filter), then the depth range; the
+// heat map is a later step.
 #include "render/renderer.h"
 
 #include "render/aov.h"
@@ -7,6 +8,7 @@
 #include "render/dicer.h"
 #include "render/film.h"
 #include "render/limits.h"
+#include "render/patch_table.h"
 #include "render/post/error_map.h"  // ErrorColorBarStripWidth: framing clear of the bar
 #include "render/rasterizer.h"
 #include "render/sample_shading.h"
@@ -129,6 +131,8 @@ struct TileWorkspace {
   std::vector<glm::vec3> colour;
   std::vector<const DicedPatch*> patches;
   AovScratch aov;
+  DrawScratch draw;
+  DiceCounters dice;
   double raster = 0.0, shade = 0.0, filter = 0.0;
   int64_t overlaps = 0, shaded = 0;
   float minDepth = std::numeric_limits<float>::infinity();
@@ -166,7 +170,7 @@ CameraDesc FrameScene(const Scene& scene, const RenderOptions& o) {
   const int strip = o.mode == RenderMode::Error && o.errorColorBar
                         ? ErrorColorBarStripWidth(o.width, o.height)
                         : 0;
-  return FramePoints(FramingPoints(scene), double(o.width - 2 * strip) / o.height);
+  return FrameSceneSurfaces(scene, double(o.width - 2 * strip) / o.height);
 }
 
 namespace {
@@ -206,55 +210,10 @@ bool SetUp(const Scene& scene, const RenderOptions& options, Setup* s, std::stri
   return true;
 }
 
-// The diced patches of every object, in scene order; kept[i] is 0 for culled ones.
-struct DicedScene {
-  std::vector<DicedPatch> patches;
-  std::vector<char> kept;
-};
-
-DicedScene DiceScene(const Scene& scene, const Setup& s, tbb::task_arena& arena,
-                     RenderStats* stats) {
-  const Clock::time_point tDice = Clock::now();
-  struct PatchRef {
-    int object, patch;
-  };
-  std::vector<PatchRef> refs;
-  for (size_t o = 0; o < scene.objects.size(); ++o)
-    for (int p = 0; p < scene.objects[o].surface->NumPatches(); ++p) refs.push_back({int(o), p});
-  stats->patches = int(refs.size());
-  DicedScene d;
-  d.patches.resize(refs.size());
-  d.kept.assign(refs.size(), 0);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, refs.size(), 1), [&](const auto& range) {
-      for (size_t i = range.begin(); i != range.end(); ++i) {
-        const SceneObject& obj = scene.objects[refs[i].object];
-        d.kept[i] = DicePatch(*obj.surface, refs[i].object, refs[i].patch, obj.worldFromObject,
-                              *s.camera, s.dice, &d.patches[i]);
-      }
-    });
-  });
-  for (size_t i = 0; i < refs.size(); ++i) {
-    if (!d.kept[i]) ++stats->patchesCulled;
-    stats->micropolygons += int64_t(d.patches[i].triangles.size());
-  }
-  stats->diceSeconds = Seconds(tDice, Clock::now());
-  return d;
-}
-
-// The image cut into tiles, and per tile the patches that reach its samples.
-struct TileBins {
-  int tileSize = 0, tilesX = 0, tilesY = 0;
-  std::vector<std::vector<uint32_t>> bins;  // tile ty·tilesX + tx
-};
-
-// Nearest first (FrontToBack: occlusion culling then skips what nearer patches hide; a fixed
-// order, so depth ties resolve the same way always). Memory per tile stays bounded whatever
-// tileSize asks for: at most kMaxTileSamples samples (≈ 20 MB of buffers per thread); images do
-// not depend on the tile size.
-// `spans` (when not null) gets each patch's range of tiles, for the cost map.
-TileBins BinIntoTiles(const DicedScene& diced, const Setup& s, const RenderOptions& options,
-                      std::vector<PatchTiles>* spans) {
+// The tile grid, bins still empty (PatchTable::Bin fills them). Memory per tile stays bounded
+// whatever tileSize asks for: at most kMaxTileSamples samples (≈ 20 MB of buffers per thread);
+// images do not depend on the tile size.
+TileBins TileGrid(const Setup& s, const RenderOptions& options) {
   constexpr int kMaxTileSamples = 1 << 18;
   const int width = options.width, height = options.height, margin = s.margin;
   const int maxTile =
@@ -263,24 +222,7 @@ TileBins BinIntoTiles(const DicedScene& diced, const Setup& s, const RenderOptio
   t.tileSize = std::min({options.tileSize, std::max(width, height), maxTile});
   t.tilesX = (width + t.tileSize - 1) / t.tileSize;
   t.tilesY = (height + t.tileSize - 1) / t.tileSize;
-  t.bins.resize(size_t(t.tilesX) * t.tilesY);
-  if (spans) {
-    spans->assign(diced.patches.size(), PatchTiles{});
-    for (size_t i = 0; i < diced.patches.size(); ++i)
-      (*spans)[i].micropolygons = int64_t(diced.patches[i].triangles.size());
-  }
-  for (const uint32_t i : FrontToBack(diced.patches)) {
-    const DicedPatch& d = diced.patches[i];
-    if (!diced.kept[i] || d.chunks.empty()) continue;
-    // Tile t's samples cover pixels [t·T − M, (t+1)·T + M).
-    const int tx0 = std::max(0, int(std::floor((d.x0 - margin) / t.tileSize)));
-    const int ty0 = std::max(0, int(std::floor((d.y0 - margin) / t.tileSize)));
-    const int tx1 = std::min(t.tilesX - 1, int(std::floor((d.x1 + margin) / t.tileSize)));
-    const int ty1 = std::min(t.tilesY - 1, int(std::floor((d.y1 + margin) / t.tileSize)));
-    if (spans) (*spans)[i] = {tx0, ty0, tx1, ty1, (*spans)[i].micropolygons};
-    for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) t.bins[size_t(ty) * t.tilesX + tx].push_back(i);
-  }
+  t.margin = margin;
   return t;
 }
 
@@ -325,8 +267,8 @@ std::vector<int> TilesToRender(const RenderOptions& options, const TileBins& til
 // Rasterize, shade and filter every tile in parallel into `image` (allocated here, AOVs too):
 // the tiles TilesToRender lists, each filtering only its pixels inside the output region.
 ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setup& s,
-                    const DicedScene& diced, const TileBins& tiles, tbb::task_arena& arena,
-                    Image* imageOut, RenderStats* stats) {
+                    PatchTable& table, const TileBins& tiles, const std::vector<int>& tileList,
+                    tbb::task_arena& arena, Image* imageOut, RenderStats* stats) {
   const int width = options.width, height = options.height, margin = s.margin;
   const int tileSize = tiles.tileSize, tilesX = tiles.tilesX;
   const PixelRegion out = OutputRegion(options);
@@ -344,7 +286,6 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
   AdviseHugePages(image.rgba.data(), image.rgba.capacity() * sizeof(float));
   image.rgba.assign(pixels * 4, 0.0f);
   const AovSetup aovSetup = MakeAovSetup(scene, options, s.shading, &image);
-  const std::vector<int> tileList = TilesToRender(options, tiles);
   const int tileCount = int(tileList.size());
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
   std::atomic<int> tilesDone{0};
@@ -388,10 +329,16 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
         ws.samples.occlusionCulling = s.dice.cull;
         ws.patches.clear();
         int64_t overlaps = 0;
-        for (uint32_t k = 0; k < bin.size(); ++k) {
-          ws.patches.push_back(&diced.patches[bin[k]]);
-          overlaps += RasterizePatch(diced.patches[bin[k]], k, s.nearDepth, ws.samples);
-        }
+        // The bin's patches, diced as they are needed, nearest first; the tile's patch list
+        // (the samples' ids) holds those drawn, in draw order.
+        const double diceBefore = ws.dice.seconds;
+        DrawTile(table, tiles, tx, ty, s.dice.cull, ws.samples, ws.draw, &ws.dice,
+                 options.recordCosts ? &stats->patchTiles : nullptr, [&](const DicedPatch& d) {
+                   const uint32_t id = uint32_t(ws.patches.size());
+                   ws.patches.push_back(&d);
+                   overlaps += RasterizePatch(d, id, s.nearDepth, ws.samples);
+                 });
+        const double diced = ws.dice.seconds - diceBefore;
         const Clock::time_point b = Clock::now();
         const int64_t shaded = ShadeSamples(ws.samples, ws.patches, s.shading, ws.scratch,
                                             ws.colour, x0, y0, x1, y1, &ws.minDepth, &ws.maxDepth);
@@ -403,10 +350,12 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
           ResolvePixels(ws.samples, ws.colour, s.filter, ox0, oy0, ox1, oy1, ws.film, &image);
         const Clock::time_point d = Clock::now();
         if (options.recordCosts)
-          stats->tileCosts[t] = {Seconds(a, d), ThreadCpuSeconds() - cpuA, shaded, overlaps};
+          stats->tileCosts[t] = {Seconds(a, d), ThreadCpuSeconds() - cpuA, shaded, overlaps, diced};
+        // Done with the bin: the last tile of a patch's bin frees its grid.
+        for (const uint32_t i : bin) table.Release(i);
         ws.overlaps += overlaps;
         ws.shaded += shaded;
-        ws.raster += Seconds(a, b);
+        ws.raster += Seconds(a, b) - diced;
         ws.shade += Seconds(b, c);
         ws.filter += Seconds(c, d);
         if (owns && options.tileDone) options.tileDone({t, ox0, oy0, ox1, oy1});
@@ -423,6 +372,9 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
     stats->filterSeconds += ws.filter;
     stats->micropolygonTileOverlaps += ws.overlaps;
     stats->samplesShaded += ws.shaded;
+    stats->diceSeconds += ws.dice.seconds;
+    stats->micropolygons += ws.dice.micropolygons;
+    stats->patchesDiced += ws.dice.patches;
     range.min = std::min(range.min, ws.minDepth);
     range.max = std::max(range.max, ws.maxDepth);
   }
@@ -460,14 +412,28 @@ RenderResult Render(const Scene& scene, const RenderOptions& options, std::strin
   stats.threads = arena.max_concurrency();
   stats.samplesPerPixel = setup.strata * setup.strata;
 
-  const DicedScene diced = DiceScene(scene, setup, arena, &stats);
-  const TileBins tiles =
-      BinIntoTiles(diced, setup, options, options.recordCosts ? &stats.patchTiles : nullptr);
+  // Bound and bin every patch; the tile pass dices them as its tiles need them.
+  const Clock::time_point tBound = Clock::now();
+  PatchTable table(scene, *setup.camera, setup.dice, arena);
+  const TileBins grid = TileGrid(setup, options);
+  const std::vector<int> tileList = TilesToRender(options, grid);
+  std::vector<char> listed(size_t(grid.tilesX) * grid.tilesY, 0);
+  for (const int t : tileList) listed[size_t(t)] = 1;
+  const TileBins tiles = table.Bin(options.width, options.height, grid.tileSize, grid.margin,
+                                   listed, options.recordCosts ? &stats.patchTiles : nullptr);
+  stats.patches = int(table.Size());
+  stats.boundSeconds = Seconds(tBound, Clock::now());
   stats.tiles = tiles.tilesX * tiles.tilesY;
   stats.tileSize = tiles.tileSize;
   stats.tilesX = tiles.tilesX;
   const ValueRange range =
-      TilePass(scene, options, setup, diced, tiles, arena, &result.image, &stats);
+      TilePass(scene, options, setup, table, tiles, tileList, arena, &result.image, &stats);
+  for (uint32_t i = 0; i < table.Size(); ++i) {
+    const PatchEntry& e = table[i];
+    if (e.culled || (e.diced && !e.kept)) ++stats.patchesCulled;
+    if (!e.diced && e.hidden.load(std::memory_order_relaxed)) ++stats.patchesHidden;
+  }
+  stats.peakLiveGrids = table.PeakLiveGrids();
 
   if (options.mode == RenderMode::Depth) {
     stats.depthMin = range.min;

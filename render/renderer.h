@@ -1,9 +1,12 @@
 // patchlight — render: the whole pipeline, scene in, data out.
 //
-//   validate → set up (camera: the scene's, or framed once; lights; filter) → dice every patch
-//   (rates from projected size) → bin patches into tiles → per tile, in parallel (oneTBB):
-//   rasterize samples with a depth test → shade each visible sample at its own (u,v) with the
-//   exact normal → filter samples into the tile's pixels.
+//   validate → set up (camera: the scene's, or framed once; lights; filter) → bound every patch
+//   on screen before dicing and bin it into the tiles its bound reaches → per tile, in parallel
+//   (oneTBB): take the tile's patches nearest first, skip those whose bound the tile's samples
+//   already hide, dice the others on first need (rates from projected size; a grid is shared
+//   by the tiles it reaches and freed after the last: render/patch_table.h), rasterize samples
+//   with a depth test → shade each visible sample at its own (u,v) with the exact normal →
+//   filter samples into the tile's pixels.
 //
 // Render returns data, and what it resolved on the way (the camera and lights it used, stats);
 // turning data into a picture is a step after it, in render/post/ (the Error mode's heat map and
@@ -14,8 +17,10 @@
 // coverage; deterministic: the same scene, options and seed give the same image bit for bit,
 // whatever the tile size's effect on scheduling and whatever the number of threads (sample
 // positions hash (x, y, sample, seed); each tile is computed independently, including a margin
-// of samples of the filter radius). Memory per tile is bounded; only the diced geometry and
-// the output image scale with the whole frame.
+// of samples of the filter radius; dicing a patch depends only on the patch and the camera,
+// whichever tile dices it). Memory per tile is bounded; diced grids live while a tile that
+// reaches them is in flight; the scene's per-patch bookkeeping (~60 bytes a patch) and the
+// output image scale with the whole frame.
 //
 // Error contract: for impossible options (size, samples, shading rate, an unknown filter or
 // render mode) or an invalid scene (an object without a surface, a material index out of
@@ -34,38 +39,46 @@
 
 namespace patchlight {
 
-/// One tile's work (RenderOptions::recordCosts): the wall time of its rasterize, shade and
-/// filter steps in the thread that ran it, and that thread's CPU time over them (on a shared
-/// machine the wall time also holds the time the thread waited for a core); all 0 for a tile
-/// this render did not compute (no patch reaches it, or RenderOptions::nextTile kept it for
-/// another process).
+/// One tile's work (RenderOptions::recordCosts): the wall time of its dice (the patches this
+/// tile was the first to need), rasterize, shade and filter steps in the thread that ran it, and
+/// that thread's CPU time over them (on a shared machine the wall time also holds the time the
+/// thread waited for a core); all 0 for a tile this render did not compute (no patch reaches it, or
+/// RenderOptions::nextTile kept it for another process).
 struct TileCost {
   double seconds = 0.0;
   double cpuSeconds = 0.0;    ///< 0 where the platform has no per-thread CPU clock
   int64_t samplesShaded = 0;  ///< visible samples shaded, its margin included
   int64_t overlaps = 0;       ///< micropolygons rasterized into it
+  double diceSeconds = 0.0;   ///< the part of `seconds` spent dicing
 };
 
-/// The tiles one patch reaches, inclusive ranges (tx0 > tx1 when culled or reaching none),
-/// and its micropolygons (RenderOptions::recordCosts): which ranks would dice it.
+/// The tiles one patch's bound (before dicing) reaches, inclusive ranges (tx0 > tx1 when
+/// culled or reaching none), and its micropolygons, 0 when no tile diced it
+/// (RenderOptions::recordCosts): which ranks may dice it.
 struct PatchTiles {
   int tx0 = 0, ty0 = 0, tx1 = -1, ty1 = -1;
   int64_t micropolygons = 0;
 };
 
 /// What a render did, for the command line to print. Stage times of the tile stages
-/// (raster, shade, filter) are summed over threads; dice and the tile pass are wall times.
+/// (dice, raster, shade, filter) are summed over threads; bound and the tile pass are wall
+/// times.
 struct RenderStats {
-  int patches = 0;                       ///< patches in the scene
-  int patchesCulled = 0;                 ///< outside the view
+  int patches = 0;        ///< patches in the scene
+  int patchesCulled = 0;  ///< outside the view (or trimmed away whole)
+  /// In view but never diced: every tile its bound reaches already held nearer depths there.
+  int patchesHidden = 0;
+  int patchesDiced = 0;                  ///< diced by some tile (culled ones included)
+  int64_t peakLiveGrids = 0;             ///< most diced grids alive at once
   int64_t micropolygons = 0;             ///< triangles diced
   int64_t micropolygonTileOverlaps = 0;  ///< micropolygon × tile rasterizations
   int64_t samples = 0;                   ///< width × height × samples per pixel
   int64_t samplesShaded = 0;             ///< visible samples shaded (tile margins included)
   int tiles = 0;
   int threads = 0;
-  int samplesPerPixel = 0;  ///< after rounding to a square
-  double diceSeconds = 0.0;
+  int samplesPerPixel = 0;    ///< after rounding to a square
+  double boundSeconds = 0.0;  ///< bounding every patch on screen and binning it into tiles
+  double diceSeconds = 0.0;   ///< inside the tile pass (summed over threads)
   double rasterSeconds = 0.0;
   double shadeSeconds = 0.0;
   double filterSeconds = 0.0;

@@ -24,7 +24,7 @@ namespace patchlight {
 struct RankCost {
   double startSeconds = 0.0;     ///< MPI start-up (MpiSession::StartSeconds)
   double loadSeconds = 0.0;      ///< reading and resolving the scene, before the render
-  double diceSeconds = 0.0;      ///< RenderStats::diceSeconds (every rank dices everything)
+  double diceSeconds = 0.0;      ///< RenderStats::diceSeconds (the patches its tiles need)
   double tilesSeconds = 0.0;     ///< wall time of this rank's tile pass
   double assembleSeconds = 0.0;  ///< packing, sending (or receiving and pasting) tiles
   int threads = 0;               ///< this rank's thread pool (RenderStats::threads)

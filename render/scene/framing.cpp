@@ -8,15 +8,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
+#include <vector>
 
 namespace patchlight {
 
-CameraDesc FramePoints(std::span<const glm::dvec3> points, double aspect) {
+namespace {
+
+// FramePoints of the points `visit` passes to its callback (every point, on each call, in any
+// order): the bounds, extents and distance are minima and maxima, the same in any order, so the
+// result is FramePoints' of the list bit for bit.
+template <typename Visit>
+CameraDesc FrameVisited(const Visit& visit, double aspect) {
   CameraDesc desc;
   desc.fovDegrees = 30.0;
   desc.up = glm::dvec3(0, 0, 1);
   Bounds3 bounds;
-  for (const glm::dvec3& p : points) bounds.Extend(p);
+  visit([&](const glm::dvec3& p) { bounds.Extend(p); });
   if (bounds.Empty()) return desc;
   // Three-quarter view from the front (−y), to the right (+x) and above (+z).
   const glm::dvec3 toEye = glm::normalize(glm::dvec3(0.5, -1.0, 0.65));
@@ -28,12 +36,12 @@ CameraDesc FramePoints(std::span<const glm::dvec3> points, double aspect) {
   // three-quarter view shows off-centre), so the model sits in the middle of the image.
   const glm::dvec3 c = bounds.Center();
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const glm::dvec3& p : points) {
+  visit([&](const glm::dvec3& p) {
     x0 = std::min(x0, glm::dot(p - c, right));
     x1 = std::max(x1, glm::dot(p - c, right));
     y0 = std::min(y0, glm::dot(p - c, camUp));
     y1 = std::max(y1, glm::dot(p - c, camUp));
-  }
+  });
   desc.target = c + 0.5 * (x0 + x1) * right + 0.5 * (y0 + y1) * camUp;
 
   // Back off until every point is inside the view with a margin: a point at (x, y, z) along
@@ -43,16 +51,48 @@ CameraDesc FramePoints(std::span<const glm::dvec3> points, double aspect) {
   const double tanH = tanV * std::max(aspect, 1e-6);
   const double radius = 0.5 * glm::length(bounds.Diagonal());
   double distance = radius * 1e-3 + 1e-9;
-  for (const glm::dvec3& p : points) {
+  visit([&](const glm::dvec3& p) {
     const glm::dvec3 r = p - desc.target;
     const double x = glm::dot(r, right), y = glm::dot(r, camUp), z = glm::dot(r, toEye);
     distance = std::max(
         {distance, z + std::abs(x) / tanH, z + std::abs(y) / tanV, z + 0.01 * radius + 1e-9});
-  }
+  });
   desc.eye = desc.target + distance * toEye;
   // Orthographic users get the same framing: the view height that fits at the target depth.
   desc.orthoHeight = 2.0 * distance * std::tan(0.5 * glm::radians(desc.fovDegrees));
   return desc;
+}
+
+// A 5×5 grid per patch, object space: enough to find a model's silhouette extent within a
+// few percent, at 25 evaluations per patch (40 k for OpenSubdiv's 1575-face car).
+std::vector<glm::dvec3> SurfacePoints(const PatchSet& surface) {
+  constexpr int kGrid = 5;
+  std::vector<glm::dvec2> uv;
+  for (int j = 0; j < kGrid; ++j)
+    for (int i = 0; i < kGrid; ++i) uv.emplace_back(i / (kGrid - 1.0), j / (kGrid - 1.0));
+  std::vector<glm::dvec2> triangleUV;
+  for (const glm::dvec2& p : uv)
+    if (p.x + p.y <= 1.0) triangleUV.push_back(p);
+  std::vector<SurfaceSample> samples(uv.size());
+  std::vector<glm::dvec3> points;
+  for (int patch = 0; patch < surface.NumPatches(); ++patch) {
+    std::span<const glm::dvec2> at =
+        surface.Domain(patch) == PatchDomain::Triangle ? triangleUV : uv;
+    std::span<SurfaceSample> out(samples.data(), at.size());
+    surface.Evaluate(patch, at, out);
+    for (const SurfaceSample& s : out) points.push_back(s.P);
+  }
+  return points;
+}
+
+}  // namespace
+
+CameraDesc FramePoints(std::span<const glm::dvec3> points, double aspect) {
+  return FrameVisited(
+      [&](const auto& f) {
+        for (const glm::dvec3& p : points) f(p);
+      },
+      aspect);
 }
 
 CameraDesc FrameBounds(const Bounds3& bounds, double aspect) {
@@ -66,29 +106,32 @@ CameraDesc FrameBounds(const Bounds3& bounds, double aspect) {
 }
 
 std::vector<glm::dvec3> FramingPoints(const Scene& scene) {
-  // A 5×5 grid per patch: enough to find a model's silhouette extent within a few percent,
-  // at 25 evaluations per patch (40 k for OpenSubdiv's 1575-face car).
-  constexpr int kGrid = 5;
-  std::vector<glm::dvec2> uv;
-  for (int j = 0; j < kGrid; ++j)
-    for (int i = 0; i < kGrid; ++i) uv.emplace_back(i / (kGrid - 1.0), j / (kGrid - 1.0));
-  std::vector<glm::dvec2> triangleUV;
-  for (const glm::dvec2& p : uv)
-    if (p.x + p.y <= 1.0) triangleUV.push_back(p);
-  std::vector<SurfaceSample> samples(uv.size());
   std::vector<glm::dvec3> points;
-  for (const SceneObject& object : scene.objects) {
-    const PatchSet& surface = *object.surface;
-    for (int patch = 0; patch < surface.NumPatches(); ++patch) {
-      std::span<const glm::dvec2> at =
-          surface.Domain(patch) == PatchDomain::Triangle ? triangleUV : uv;
-      std::span<SurfaceSample> out(samples.data(), at.size());
-      surface.Evaluate(patch, at, out);
-      for (const SurfaceSample& s : out)
-        points.emplace_back(object.worldFromObject * glm::dvec4(s.P, 1.0));
-    }
-  }
+  for (const SceneObject& object : scene.objects)
+    for (const glm::dvec3& p : SurfacePoints(*object.surface))
+      points.emplace_back(object.worldFromObject * glm::dvec4(p, 1.0));
   return points;
+}
+
+CameraDesc FrameSceneSurfaces(const Scene& scene, double aspect) {
+  // Each distinct model evaluated once; its points placed by every object that references it,
+  // on each of FrameVisited's passes (the same products as FramingPoints', so the same bits).
+  // The same order as FramingPoints' list too: object by object.
+  std::unordered_map<const PatchSet*, size_t> index;
+  std::vector<std::vector<glm::dvec3>> models;
+  std::vector<size_t> modelOf;
+  for (const SceneObject& object : scene.objects) {
+    const auto [it, added] = index.try_emplace(object.surface.get(), models.size());
+    if (added) models.push_back(SurfacePoints(*object.surface));
+    modelOf.push_back(it->second);
+  }
+  return FrameVisited(
+      [&](const auto& f) {
+        for (size_t o = 0; o < scene.objects.size(); ++o)
+          for (const glm::dvec3& p : models[modelOf[o]])
+            f(glm::dvec3(scene.objects[o].worldFromObject * glm::dvec4(p, 1.0)));
+      },
+      aspect);
 }
 
 std::vector<Light> DefaultLights(const CameraDesc& camera, const Bounds3& bounds) {

@@ -29,6 +29,12 @@ CameraDesc FrameBounds(const Bounds3& bounds, double aspect);
 /// which for subdivision cages and curved patches are much larger.
 std::vector<glm::dvec3> FramingPoints(const Scene& scene);
 
+/// FramePoints(FramingPoints(scene), aspect), bit for bit, without the list: each distinct
+/// model (by pointer: SceneObject::surface) is evaluated once, and its points are placed by
+/// each object referencing it as they are needed, so memory grows with the models, not with
+/// the objects (instances).
+CameraDesc FrameSceneSurfaces(const Scene& scene, double aspect);
+
 /// Lights for a scene that names none: a white key point light above, left of and behind the
 /// camera (a visible highlight on the near side), and a dimmer cool directional fill from the
 /// lower right.
