@@ -35,9 +35,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <span>
 #include <system_error>
+#include <utility>
 
 namespace patchlight {
 namespace {
@@ -53,15 +55,24 @@ std::optional<SceneFile> ReadInput(const std::string& input, std::string* error)
 }
 
 // Loads every object's model (--scheme, if given, over each object's own); `inputs` gains the
-// files read, which the image must not overwrite.
+// files read, which the image must not overwrite. Objects naming the same model with the same
+// scheme share one load (instances: one PatchSet, each object its own transform), so a scene
+// of many copies costs one model's memory plus its objects.
 bool LoadSurfaces(const SceneFile& file, const std::string& scheme,
                   std::vector<LoadedModel>* models, std::vector<std::string>* inputs,
                   std::string* error) {
+  std::map<std::pair<std::string, std::string>, size_t> loaded;  // (model, scheme) → index
   for (const ObjectDesc& desc : file.objects) {
     const ModelArgs modelArgs{.model = desc.model, .scheme = scheme.empty() ? desc.scheme : scheme};
+    const auto key = std::make_pair(modelArgs.model, modelArgs.scheme);
+    if (const auto found = loaded.find(key); found != loaded.end()) {
+      models->push_back((*models)[found->second]);
+      continue;
+    }
     LoadedModel model = LoadModelFromArgs(modelArgs, error);
     if (!model.surface) return false;
     if (!IsBuiltinName(desc.model)) inputs->push_back(desc.model);
+    loaded.emplace(key, models->size());
     models->push_back(std::move(model));
   }
   return true;
@@ -170,10 +181,11 @@ RenderResult RenderOnRanks(MpiSession& session, const ResolvedRender& render,
 void PrintSummary(const std::string& output, const RenderOptions& options, const RenderStats& stats,
                   double writeSeconds) {
   std::fprintf(stderr,
-               "patchlight: wrote %s (%dx%d, %d spp, %d patches, %lld micropolygons) in "
-               "%.2f s, file written in %.2f s\n",
+               "patchlight: wrote %s (%dx%d, %d spp, %d patches, %d hidden and not diced, %lld "
+               "micropolygons) in %.2f s, file written in %.2f s\n",
                output.c_str(), options.width, options.height, stats.samplesPerPixel, stats.patches,
-               static_cast<long long>(stats.micropolygons), stats.totalSeconds, writeSeconds);
+               stats.patchesHidden, static_cast<long long>(stats.micropolygons), stats.totalSeconds,
+               writeSeconds);
   if (options.mode == RenderMode::Error)
     std::fprintf(stderr, "patchlight: largest visible normal error %.4g deg (%s)\n",
                  stats.maxErrorDegrees, ErrorCaption(options)[1].c_str());
