@@ -38,6 +38,7 @@ target_sources(unit_tests PRIVATE
   render_invariants_test.cpp
   render_costs_test.cpp  # the cost map behind bench/scaling_sim.py
   occlusion_test.cpp
+  screen_cost_test.cpp  # hidden patches not diced, grids diced on first need and freed
   exact_hits_test.cpp
   image_io_test.cpp
   aov_test.cpp
