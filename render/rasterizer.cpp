@@ -217,9 +217,21 @@ float MaxDepth(const float* d, int n) {
   return m;
 }
 
-// Occlusion culling of one chunk whose samples lie in tile pixels [i0,i1]×[j0,j1]: true when
-// every block there holds only depths ≤ zLimit. A stale bound is still an upper bound (writes
-// only lower depths), so a block is recomputed only when its stale bound does not decide.
+// True when every sample of tile pixels [i0,i1]×[j0,j1] holds a depth ≤ zLimit.
+bool PixelsHidden(const TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
+  const int spp = ts.region.SamplesPerPixel();
+  for (int j = j0; j <= j1; ++j)
+    if (!(MaxDepth(&ts.depth[(size_t(j) * ts.region.width + i0) * spp], (i1 - i0 + 1) * spp) <=
+          zLimit))
+      return false;
+  return true;
+}
+
+// Occlusion culling of samples in tile pixels [i0,i1]×[j0,j1] (a chunk's, or a patch's bound):
+// true when all of them hold depths ≤ zLimit. Per block, its bound decides when it can (a stale
+// bound is still an upper bound: writes only lower depths; it is recomputed when it does not
+// decide); otherwise the pixels of the range inside the block do, which matters for chunks and
+// patches of a few pixels next to a gap.
 bool Hidden(TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
   const SampleRegion& r = ts.region;
   const int spp = r.SamplesPerPixel();
@@ -228,15 +240,19 @@ bool Hidden(TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
     for (int bi = i0 / kB; bi <= i1 / kB; ++bi) {
       const size_t b = size_t(bj) * ts.blocksX + bi;
       if (ts.blockMaxDepth[b] <= zLimit) continue;
-      if (!ts.blockStale[b]) return false;
-      float m = -std::numeric_limits<float>::infinity();
-      const int pj1 = std::min(r.height, (bj + 1) * kB), pi1 = std::min(r.width, (bi + 1) * kB);
-      for (int j = bj * kB; j < pj1; ++j)
-        m = std::max(m, MaxDepth(&ts.depth[(size_t(j) * r.width + size_t(bi) * kB) * spp],
-                                 (pi1 - bi * kB) * spp));
-      ts.blockMaxDepth[b] = m;
-      ts.blockStale[b] = 0;
-      if (!(m <= zLimit)) return false;
+      if (ts.blockStale[b]) {
+        float m = -std::numeric_limits<float>::infinity();
+        const int pj1 = std::min(r.height, (bj + 1) * kB), pi1 = std::min(r.width, (bi + 1) * kB);
+        for (int j = bj * kB; j < pj1; ++j)
+          m = std::max(m, MaxDepth(&ts.depth[(size_t(j) * r.width + size_t(bi) * kB) * spp],
+                                   (pi1 - bi * kB) * spp));
+        ts.blockMaxDepth[b] = m;
+        ts.blockStale[b] = 0;
+        if (m <= zLimit) continue;
+      }
+      if (!PixelsHidden(ts, std::max(i0, bi * kB), std::min(i1, bi * kB + kB - 1),
+                        std::max(j0, bj * kB), std::min(j1, bj * kB + kB - 1), zLimit))
+        return false;
     }
   }
   return true;
@@ -281,23 +297,8 @@ bool PatchHidden(TileSamples& ts, float x0, float y0, float x1, float y1, float 
   // is at least this (monotonic), less 1e-6·z (~16 ulp) for the rounding of the two evaluations.
   const float zLimit = OcclusionLimit(zlo, zhi) - 1e-6f * std::abs(zlo);
   // Every sample under the rectangle (where all of the patch's samples lie) at most zLimit:
-  // then none passes the depth test. A block's bound decides it when it can; otherwise the
-  // samples of the rectangle's part of the block do (finer than chunk culling's whole blocks,
-  // which matters for patches of a few pixels).
-  const int spp = r.SamplesPerPixel();
-  constexpr int kB = TileSamples::kOcclusionBlock;
-  for (int bj = j0 / kB; bj <= j1 / kB; ++bj) {
-    for (int bi = i0 / kB; bi <= i1 / kB; ++bi) {
-      if (ts.blockMaxDepth[size_t(bj) * ts.blocksX + bi] <= zLimit) continue;
-      const int pi0 = std::max(i0, bi * kB), pi1 = std::min(i1, bi * kB + kB - 1);
-      const int pj1 = std::min(j1, bj * kB + kB - 1);
-      for (int j = std::max(j0, bj * kB); j <= pj1; ++j)
-        if (!(MaxDepth(&ts.depth[(size_t(j) * r.width + pi0) * spp], (pi1 - pi0 + 1) * spp) <=
-              zLimit))
-          return false;
-    }
-  }
-  return true;
+  // then none passes the depth test.
+  return Hidden(ts, i0, i1, j0, j1, zLimit);
 }
 
 int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, TileSamples& ts) {
