@@ -8,6 +8,7 @@
 #include "render/rasterizer.h"
 #include "render/renderer.h"
 #include "render/sample_shading.h"
+#include "render/scene/framing.h"
 #include "surfaces/bezier_patch.h"
 #include "surfaces/builtin_models.h"
 
@@ -306,6 +307,15 @@ TEST(ScreenCost, InstancedModelRendersAsItsCopies) {
   EXPECT_TRUE(a.image.rgba == b.image.rgba);
   EXPECT_EQ(a.stats.micropolygons, b.stats.micropolygons);
   EXPECT_EQ(a.stats.patchesHidden, b.stats.patchesHidden);
+  // The framing of scenes without a camera evaluates each model once and places its points
+  // per object: the same camera, bit for bit, as framing the list of every object's points.
+  for (const Scene* scene : {&shared, &copies}) {
+    const CameraDesc listed = FramePoints(FramingPoints(*scene), 1.6);
+    const CameraDesc placed = FrameSceneSurfaces(*scene, 1.6);
+    EXPECT_EQ(listed.eye, placed.eye);
+    EXPECT_EQ(listed.target, placed.target);
+    EXPECT_EQ(listed.orthoHeight, placed.orthoHeight);
+  }
 }
 
 }  // namespace
