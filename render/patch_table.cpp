@@ -2,6 +2,8 @@
 // last tile, and the per-tile merge that keeps eager dicing's draw order.
 #include "render/patch_table.h"
 
+#include "surfaces/bezier_patch.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -59,6 +61,32 @@ void BoundEntry(const PatchScreenBound& b, const Camera& camera, const DiceOptio
   e->zhi = finite ? FloatAbove(b.zmax + pad) : std::numeric_limits<float>::infinity();
 }
 
+// The bound of a Bézier patch from its control points rather than their box: the patch lies in
+// the points' convex hull (weights are positive), depth is affine, and a convex set in front of
+// the eye projects into the hull of its points' projections, so this holds every point of the
+// patch as the box's corners do, and is tighter (the box's corners lie outside the hull). The
+// counts follow PatchScreenBound's use: inFront 8 when every point is in front, 0 when none.
+PatchScreenBound BoundHull(const BezierPatch& patch, const glm::dmat4& worldFromObject,
+                           const Camera& camera, const DiceOptions& dice) {
+  PatchScreenBound s;
+  s.empty = false;
+  s.x0 = s.y0 = s.zmin = 1e300;
+  s.x1 = s.y1 = s.zmax = -1e300;
+  int front = 0;
+  for (const glm::dvec3& p : patch.Points()) {
+    const glm::dvec3 r = camera.RasterFromWorld(glm::dvec3(worldFromObject * glm::dvec4(p, 1.0)));
+    s.zmin = std::min(s.zmin, r.z), s.zmax = std::max(s.zmax, r.z);
+    if (r.z > dice.nearDepth) {
+      ++front;
+      s.x0 = std::min(s.x0, r.x), s.x1 = std::max(s.x1, r.x);
+      s.y0 = std::min(s.y0, r.y), s.y1 = std::max(s.y1, r.y);
+    }
+  }
+  const int n = int(patch.Points().size());
+  s.inFront = front == n ? 8 : front == 0 ? 0 : 1;
+  return s;
+}
+
 }  // namespace
 
 PatchTable::PatchTable(const Scene& scene, const Camera& camera, const DiceOptions& dice,
@@ -73,12 +101,15 @@ PatchTable::PatchTable(const Scene& scene, const Camera& camera, const DiceOptio
     tbb::parallel_for(tbb::blocked_range<size_t>(0, scene.objects.size()), [&](const auto& r) {
       for (size_t o = r.begin(); o != r.end(); ++o) {
         const SceneObject& obj = scene.objects[o];
+        const auto* bezier = dynamic_cast<const BezierPatchSet*>(obj.surface.get());
         for (size_t p = 0; p < first[o + 1] - first[o]; ++p) {
           PatchEntry& e = entries_[first[o] + p];
           e.object = int32_t(o);
           e.patch = int32_t(p);
-          BoundEntry(BoundPatchOnScreen(*obj.surface, int(p), obj.worldFromObject, camera, dice),
-                     camera, dice, &e);
+          BoundEntry(
+              bezier ? BoundHull(bezier->Patch(int(p)), obj.worldFromObject, camera, dice)
+                     : BoundPatchOnScreen(*obj.surface, int(p), obj.worldFromObject, camera, dice),
+              camera, dice, &e);
         }
       }
     });

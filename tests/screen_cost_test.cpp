@@ -171,7 +171,7 @@ TEST(ScreenCost, HiddenPatchesAreNotDicedAndChangeNoPixel) {
     // Every patch in view is hidden or diced (or reaches no tile, at the frame's very edge).
     EXPECT_LE(s.patchesCulled + s.patchesHidden + s.patchesDiced, s.patches);
     // The rows behind the first (seen through the gaps a teapot's outline leaves): measured
-    // 507 of 2048 patches hidden, 291 k micropolygons diced against 374 k; at least a sixth
+    // 542 of 2048 patches hidden, 285 k micropolygons diced against 374 k; at least a sixth
     // hidden and 10% fewer micropolygons leave room for changes to the dicer.
     EXPECT_GT(6 * s.patchesHidden, s.patches) << RenderModeName(mode);
     EXPECT_LT(10 * s.micropolygons, 9 * eagerMicropolygons) << RenderModeName(mode);
@@ -270,7 +270,7 @@ TEST(ScreenCost, SameImageAndWorkWhateverThreadsAndTiles) {
 TEST(ScreenCost, GridsLiveOnlyWhileTheirTilesNeedThem) {
   // One thread, 8-px tiles in row order: a grid lives from the first tile of its bin to the
   // last, about two rows of tiles for the patches here, so far fewer grids are alive at once
-  // than are diced (measured 305 of 1541 for this view); at most half leaves room. One tile
+  // than are diced (measured 300 of 1506 for this view); at most half leaves room. One tile
   // covering the frame keeps every grid until its end, the upper bound.
   const Scene scene = SharedBlock(4);
   RenderOptions opt = BlockOptions();
