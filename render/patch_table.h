@@ -1,11 +1,12 @@
 // patchlight — render: the scene's patches between bounding and the tile pass, REYES style.
 //
-// Every patch is bounded on screen before it is diced (BoundPatchOnScreen: its control hull's
-// box, projected) and binned by that bound into the tiles it may reach, nearest bound first.
-// A tile then takes its patches in the draw order eager dicing had (nearest DicedPatch::z0
-// first, ties by scene index), dicing each only when the tile needs it: a patch whose bound is
-// hidden behind the depths the tile already holds (PatchHidden) is skipped undiced, and one
-// diced by an earlier tile is shared. A grid is freed when the last tile of its bin is done.
+// Every patch is bounded on screen before it is diced (a Bézier patch by its projected control
+// points, whose hull holds it; others by BoundPatchOnScreen, their PatchBounds box) and binned by
+// that bound into the tiles it may reach, nearest bound first. A tile then takes its patches in the
+// draw order eager dicing had (nearest DicedPatch::z0 first, ties by scene index), dicing each only
+// when the tile needs it: a patch whose bound is hidden behind the depths the tile already holds
+// (PatchHidden) is skipped undiced, and one diced by an earlier tile is shared. A grid is freed
+// when the last tile of its bin is done.
 //
 // Exactness: dicing a patch depends only on the patch and the camera, so a grid is the same
 // bytes whichever tile or thread dices it; a skipped patch would have written no sample
