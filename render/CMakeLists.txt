@@ -12,6 +12,7 @@ target_sources(render PRIVATE
   shading_setup.cpp
   shading_points.cpp  # Highway: compiled once per instruction set, picked at run time
   exact_hits.cpp
+  patch_table.cpp
   renderer.cpp
 )
 # scene/: scene files (JSON), layered render settings, the framing of a scene that names no

@@ -217,9 +217,21 @@ float MaxDepth(const float* d, int n) {
   return m;
 }
 
-// Occlusion culling of one chunk whose samples lie in tile pixels [i0,i1]×[j0,j1]: true when
-// every block there holds only depths ≤ zLimit. A stale bound is still an upper bound (writes
-// only lower depths), so a block is recomputed only when its stale bound does not decide.
+// True when every sample of tile pixels [i0,i1]×[j0,j1] holds a depth ≤ zLimit.
+bool PixelsHidden(const TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
+  const int spp = ts.region.SamplesPerPixel();
+  for (int j = j0; j <= j1; ++j)
+    if (!(MaxDepth(&ts.depth[(size_t(j) * ts.region.width + i0) * spp], (i1 - i0 + 1) * spp) <=
+          zLimit))
+      return false;
+  return true;
+}
+
+// Occlusion culling of samples in tile pixels [i0,i1]×[j0,j1] (a chunk's, or a patch's bound):
+// true when all of them hold depths ≤ zLimit. Per block, its bound decides when it can (a stale
+// bound is still an upper bound: writes only lower depths; it is recomputed when it does not
+// decide); otherwise the pixels of the range inside the block do, which matters for chunks and
+// patches of a few pixels next to a gap.
 bool Hidden(TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
   const SampleRegion& r = ts.region;
   const int spp = r.SamplesPerPixel();
@@ -228,15 +240,19 @@ bool Hidden(TileSamples& ts, int i0, int i1, int j0, int j1, float zLimit) {
     for (int bi = i0 / kB; bi <= i1 / kB; ++bi) {
       const size_t b = size_t(bj) * ts.blocksX + bi;
       if (ts.blockMaxDepth[b] <= zLimit) continue;
-      if (!ts.blockStale[b]) return false;
-      float m = -std::numeric_limits<float>::infinity();
-      const int pj1 = std::min(r.height, (bj + 1) * kB), pi1 = std::min(r.width, (bi + 1) * kB);
-      for (int j = bj * kB; j < pj1; ++j)
-        m = std::max(m, MaxDepth(&ts.depth[(size_t(j) * r.width + size_t(bi) * kB) * spp],
-                                 (pi1 - bi * kB) * spp));
-      ts.blockMaxDepth[b] = m;
-      ts.blockStale[b] = 0;
-      if (!(m <= zLimit)) return false;
+      if (ts.blockStale[b]) {
+        float m = -std::numeric_limits<float>::infinity();
+        const int pj1 = std::min(r.height, (bj + 1) * kB), pi1 = std::min(r.width, (bi + 1) * kB);
+        for (int j = bj * kB; j < pj1; ++j)
+          m = std::max(m, MaxDepth(&ts.depth[(size_t(j) * r.width + size_t(bi) * kB) * spp],
+                                   (pi1 - bi * kB) * spp));
+        ts.blockMaxDepth[b] = m;
+        ts.blockStale[b] = 0;
+        if (m <= zLimit) continue;
+      }
+      if (!PixelsHidden(ts, std::max(i0, bi * kB), std::min(i1, bi * kB + kB - 1),
+                        std::max(j0, bj * kB), std::min(j1, bj * kB + kB - 1), zLimit))
+        return false;
     }
   }
   return true;
@@ -248,6 +264,15 @@ int PixelIndex(float x, float lo, float hi) {
   return int(std::floor(std::clamp(x, lo, hi)));
 }
 
+// The chunk culling bound (RasterizePatch): no sample of micropolygons with vertex depths in
+// [z0, z1] is nearer than this. Increasing in z0 and decreasing in z1.
+float OcclusionLimit(float z0, float z1) {
+  // No sample of the chunk is nearer than z0 by more than the barycentric slack lets the
+  // interpolation stray outside [z0, z1] (3·slack·(z1 − z0)), plus float rounding of the
+  // interpolation (a few ulp of z; 1e-5·z is ~80 ulp).
+  return z0 - 3.0f * kInsideSlack * (z1 - z0) - 1e-5f * std::abs(z0);
+}
+
 void MarkStale(TileSamples& ts, int i0, int i1, int j0, int j1) {
   constexpr int kB = TileSamples::kOcclusionBlock;
   for (int bj = j0 / kB; bj <= j1 / kB; ++bj)
@@ -255,6 +280,26 @@ void MarkStale(TileSamples& ts, int i0, int i1, int j0, int j1) {
 }
 
 }  // namespace
+
+bool PatchHidden(TileSamples& ts, float x0, float y0, float x1, float y1, float zlo, float zhi) {
+  const SampleRegion& r = ts.region;
+  const float fx0 = float(r.x0), fy0 = float(r.y0);
+  const float fx1 = float(r.x0 + r.width), fy1 = float(r.y0 + r.height);
+  // RasterizePatch skips every chunk of such a patch here: their bounds lie in the rectangle.
+  if (x1 < fx0 || y1 < fy0 || x0 >= fx1 || y0 >= fy1) return true;
+  const int i0 = PixelIndex(x0, fx0, fx1) - r.x0;
+  const int i1 = std::min(r.width - 1, PixelIndex(x1, fx0, fx1) - r.x0);
+  const int j0 = PixelIndex(y0, fy0, fy1) - r.y0;
+  const int j1 = std::min(r.height - 1, PixelIndex(y1, fy0, fy1) - r.y0);
+  if (i0 > i1 || j0 > j1) return true;
+  // No sample of a micropolygon with vertex depths in [c.z0, c.z1] is nearer than
+  // OcclusionLimit(c.z0, c.z1) (what chunk culling rests on); with zlo ≤ c.z0 and c.z1 ≤ zhi that
+  // is at least this (monotonic), less 1e-6·z (~16 ulp) for the rounding of the two evaluations.
+  const float zLimit = OcclusionLimit(zlo, zhi) - 1e-6f * std::abs(zlo);
+  // Every sample under the rectangle (where all of the patch's samples lie) at most zLimit:
+  // then none passes the depth test.
+  return Hidden(ts, i0, i1, j0, j1, zLimit);
+}
 
 int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, TileSamples& ts) {
   const SampleRegion& r = ts.region;
@@ -279,10 +324,7 @@ int64_t RasterizePatch(const DicedPatch& patch, uint32_t id, float nearDepth, Ti
     const int cj1 = std::min(r.height - 1, PixelIndex(c.y1, fy0, fy1) - r.y0);
     if (ci0 > ci1 || cj0 > cj1) continue;
     if (ts.occlusionCulling) {
-      // No sample of the chunk is nearer than z0 by more than the barycentric slack lets the
-      // interpolation stray outside [z0, z1] (3·slack·(z1 − z0)), plus float rounding of the
-      // interpolation (a few ulp of z; 1e-5·z is ~80 ulp).
-      const float zLimit = c.z0 - 3.0f * kInsideSlack * (c.z1 - c.z0) - 1e-5f * std::abs(c.z0);
+      const float zLimit = OcclusionLimit(c.z0, c.z1);
       if (Hidden(ts, ci0, ci1, cj0, cj1, zLimit)) continue;
       MarkStale(ts, ci0, ci1, cj0, cj1);
     }
