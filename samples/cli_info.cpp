@@ -22,6 +22,11 @@ void PrintSubdivisionInfo(const SubdivisionSurface& s, std::ostream& out) {
       << " boundary edges\n"
       << info.creases << " crease edges, " << info.corners << " corners, " << info.holes
       << " holes\n";
+  const int bfrFaces = info.faces - info.holes - info.bezierFaces - info.pieceFaces;
+  out << "evaluation: " << info.bezierFaces << " regular faces as Bezier patches, "
+      << info.pieceFaces << " faces as " << info.bezierPieces << " Bezier, " << info.bsplinePieces
+      << " B-spline and " << info.gregoryPieces << " Gregory pieces, " << bfrFaces
+      << " faces through Bfr\n";
 }
 
 int RunInfo(const ModelArgs& args) {

@@ -32,6 +32,7 @@ target_sources(surfaces PRIVATE
 target_sources(surfaces PRIVATE
   obj_cage_reader.cpp
   subdivision_surface.cpp
+  subdivision_pieces.cpp  # Far's adaptive patches as Bézier pieces, checked against Bfr
 )
 
 # CAD input: B-spline / NURBS surfaces converted to Bézier patches, OBJ free-form surfaces, and

@@ -2,6 +2,7 @@
 
 #include "surfaces/bezier_patch.h"
 #include "surfaces/normal.h"
+#include "surfaces/subdivision_pieces.h"
 
 #include <opensubdiv/bfr/limits.h>
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
@@ -31,6 +32,9 @@ constexpr int kMaxApproxLevel = 10;
 
 // EvaluatePoint's sub-face argument for "the face's own (u,v)".
 constexpr int kWholeFace = -1;
+
+// Quadrant k of a split quad starts at this corner of the face's (u,v) and is half as wide.
+constexpr double kQuadrantOrigin[4][2] = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
 
 Sdc::SchemeType ToSdc(SubdivisionScheme scheme) {
   switch (scheme) {
@@ -226,6 +230,8 @@ struct FaceRecord {
   // A regular interior face as bicubic Bézier patches (RegularInteriorFace): [0] the whole
   // face in Bfr's (u,v), [1..4] its quadrants when `quadrants`. Empty: Bfr evaluates.
   std::vector<BezierPatch> bezier;
+  // Any other quad evaluated through its Far pieces (SubdivisionPieces), checked against Bfr.
+  bool pieces = false;
 };
 
 namespace {
@@ -367,6 +373,31 @@ void NumberPatches(std::vector<FaceRecord>& faces, std::vector<SubdivisionPatchF
   }
 }
 
+// True when the Far pieces of face `f` agree with its Bfr surface at points inside every
+// piece (SubdivisionPieces::CheckPoints): P, dP/du and dP/dv to 1e-9 of the face's size. Both
+// sides evaluate the same polynomial and Gregory pieces from the same refined points, so a
+// correct conversion differs by rounding only (measured up to ~1e-13 of the size on the car,
+// derivatives of pieces 2^6 times smaller than the face included); a piece that were built
+// differently from Bfr's misses by far more than the bound.
+bool PiecesAgreeWithBfr(const SubdivisionPieces& pieces, int f, const FaceRecord& rec,
+                        const double* points) {
+  const std::vector<glm::dvec2> uv = pieces.CheckPoints(f);
+  std::vector<SurfaceSample> s(uv.size());
+  pieces.Evaluate(f, uv, glm::dvec2(0.0), 1.0, rec.lengthScale, s, {});
+  const BfrSurface::PointDescriptor desc(3);
+  const double tolerance = 1e-9 * rec.lengthScale;
+  for (std::size_t k = 0; k < uv.size(); ++k) {
+    const double at[2] = {uv[k].x, uv[k].y};
+    double P[3], Du[3], Dv[3];
+    rec.surface.Evaluate(at, points, desc, P, Du, Dv);
+    if (!(glm::length(s[k].P - glm::dvec3(P[0], P[1], P[2])) <= tolerance &&
+          glm::length(s[k].dPdu - glm::dvec3(Du[0], Du[1], Du[2])) <= tolerance &&
+          glm::length(s[k].dPdv - glm::dvec3(Dv[0], Dv[1], Dv[2])) <= tolerance))
+      return false;
+  }
+  return true;
+}
+
 // Counts for `patchlight info`, from the base level of the refiner.
 void CountTopology(const Far::TopologyLevel& level, const ObjCage& cage, int patches,
                    SubdivisionInfo& info) {
@@ -395,7 +426,8 @@ struct SubdivisionSurface::Impl {
   std::vector<FaceRecord> faces;
   std::vector<double> patchPoints;  // xyz of every face's patch points, concatenated
   std::vector<SubdivisionPatchFace> patchFaces;
-  PatchDomain domain = PatchDomain::Quad;  // Triangle for Loop, Quad otherwise
+  std::unique_ptr<SubdivisionPieces> pieces;  // Far pieces of the faces with FaceRecord::pieces
+  PatchDomain domain = PatchDomain::Quad;     // Triangle for Loop, Quad otherwise
   SubdivisionInfo info;
 
   // Evaluates patch `subFace` of face `f` at patch coordinates `st` (already in [0,1]² or the
@@ -413,9 +445,8 @@ struct SubdivisionSurface::Impl {
       scale = 0.5;
     } else if (f.quadrants && subFace != kWholeFace) {
       // Quadrant k at face corner k: (u,v) = corner origin + ½(s,t), so d/ds = ½ d/du.
-      static constexpr double kOrigin[4][2] = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
-      uv[0] = kOrigin[subFace][0] + 0.5 * st.x;
-      uv[1] = kOrigin[subFace][1] + 0.5 * st.y;
+      uv[0] = kQuadrantOrigin[subFace][0] + 0.5 * st.x;
+      uv[1] = kQuadrantOrigin[subFace][1] + 0.5 * st.y;
       scale = 0.5;
     }
     const BfrSurface::PointDescriptor desc(3);
@@ -501,6 +532,26 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   BuildFaceSurfaces(*refiner, cage, options, impl->faces, impl->patchPoints, impl->info);
   NumberPatches(impl->faces, impl->patchFaces);
   CountTopology(refiner->GetLevel(0), cage, static_cast<int>(impl->patchFaces.size()), impl->info);
+  // The other Catmull-Clark quads through Far's pieces of Bfr's patch trees, wherever they
+  // agree with Bfr (refining the refiner adaptively: it serves nothing else after this).
+  if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
+    impl->pieces = std::make_unique<SubdivisionPieces>(*refiner, options, cage.positions);
+    for (int f = 0; f < cage.NumFaces(); ++f) {
+      FaceRecord& rec = impl->faces[f];
+      if (rec.numPatches == 0 || !rec.bezier.empty() || !impl->pieces->Covers(f)) continue;
+      if (PiecesAgreeWithBfr(*impl->pieces, f, rec, impl->patchPoints.data() + rec.pointOffset)) {
+        rec.pieces = true;
+        ++impl->info.pieceFaces;
+        impl->info.bezierPieces += impl->pieces->NumBezierPieces(f);
+        impl->info.bsplinePieces += impl->pieces->NumBSplinePieces(f);
+        impl->info.gregoryPieces += impl->pieces->NumGregoryPieces(f);
+      } else {
+        impl->pieces->Drop(f);
+        ++impl->info.piecesRejected;
+      }
+    }
+    if (impl->info.pieceFaces == 0) impl->pieces.reset();
+  }
   for (const FaceRecord& rec : impl->faces) {
     impl->info.bezierFaces += rec.bezier.empty() ? 0 : 1;
     for (const BezierPatch& b : rec.bezier)
@@ -508,7 +559,8 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   }
   impl->info.memoryBytes += impl->faces.capacity() * sizeof(FaceRecord) +
                             impl->patchPoints.capacity() * sizeof(double) +
-                            impl->patchFaces.capacity() * sizeof(SubdivisionPatchFace);
+                            impl->patchFaces.capacity() * sizeof(SubdivisionPatchFace) +
+                            (impl->pieces ? impl->pieces->MemoryBytes() : 0);
   return std::unique_ptr<SubdivisionSurface>(new SubdivisionSurface(std::move(impl)));
 }
 
@@ -531,6 +583,14 @@ void SubdivisionSurface::Evaluate(int patch, std::span<const glm::dvec2> uv,
   const FaceRecord& rec = impl_->faces[pf.face];
   if (!rec.bezier.empty()) {  // a regular face: [0] whole, [1 + k] quadrant k
     rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].Evaluate(uv, out, second);
+    return;
+  }
+  if (rec.pieces) {  // Far's pieces; quadrant k is (u,v) = its corner + ½(s,t)
+    const glm::dvec2 origin =
+        rec.quadrants ? glm::dvec2(kQuadrantOrigin[pf.subFace][0], kQuadrantOrigin[pf.subFace][1])
+                      : glm::dvec2(0.0);
+    impl_->pieces->Evaluate(pf.face, uv, origin, rec.quadrants ? 0.5 : 1.0, rec.lengthScale, out,
+                            second);
     return;
   }
   for (std::size_t k = 0; k < uv.size(); ++k) {
@@ -579,6 +639,10 @@ void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
   const FaceRecord& rec = impl_->faces[face];
   if (!rec.bezier.empty()) {  // a regular quad: its (u,v) is the whole Bézier patch's
     rec.bezier[0].Evaluate(uv, out, second);
+    return;
+  }
+  if (rec.pieces) {
+    impl_->pieces->Evaluate(face, uv, glm::dvec2(0.0), 1.0, rec.lengthScale, out, second);
     return;
   }
   for (std::size_t k = 0; k < uv.size(); ++k) {

@@ -29,6 +29,14 @@
 //    rounding (checked at construction, 1e-11 of the face's size). Their normal rule runs
 //    with the Bézier net's length scale rather than the Bfr points' box, which moves the
 //    degeneracy switch only at points within ~1e-8 of degenerate.
+//  - The other Catmull-Clark quads (boundaries, creases, corners, extraordinary vertices) are
+//    evaluated through the pieces Bfr's patch tree of the face consists of, built for the
+//    whole cage at once by Far's adaptive PatchTable with Bfr's options
+//    (surfaces/subdivision_pieces.h): each regular piece a bicubic Bézier patch through the
+//    vector kernels, each Gregory piece through Far's basis. Every such face is compared with
+//    its Bfr surface inside every piece when built (1e-9 of its size for P and the first
+//    derivatives); a face that disagreed would stay with Bfr. N-gons, their sub-faces, Loop
+//    and bilinear faces are Bfr's.
 //  - Irregular faces are Bfr's approximation at the approximation levels of
 //    SubdivisionOptions (Bfr's defaults: smooth 2, sharp 6); regular faces are exact bicubic
 //    B-spline (Catmull-Clark) or quartic box-spline (Loop) patches.
@@ -80,8 +88,12 @@ struct SubdivisionOptions {
   int approxLevelSmooth = 2;  ///< Bfr's refinement level for smooth irregular features (1..10)
   int approxLevelSharp = 6;   ///< Bfr's refinement level for sharp features (1..10)
   /// Regular interior Catmull-Clark faces as bicubic Bézier patches (the vector kernels);
-  /// false evaluates every face through Bfr (the oracle the tests hold the Bézier path to).
+  /// false evaluates them through Bfr (the oracle the tests hold the Bézier path to).
   bool regularFacesAsBezier = true;
+  /// The other Catmull-Clark quads through the pieces of their Bfr patch trees (Bézier or
+  /// B-spline where regular, Gregory at irregular corners: surfaces/subdivision_pieces.h);
+  /// false evaluates them through Bfr (the oracle of tests/subdivision_pieces_test.cpp).
+  bool otherQuadsAsPieces = true;
 };
 
 /// Counts for `patchlight info`.
@@ -90,6 +102,13 @@ struct SubdivisionInfo {
   int patches = 0;         ///< patches of the PatchSet
   int irregularFaces = 0;  ///< faces Bfr does not represent as a single regular patch
   int bezierFaces = 0;     ///< regular interior Catmull-Clark faces evaluated as Bézier patches
+  /// Other Catmull-Clark quads evaluated through the pieces of their Bfr patch trees (Far's
+  /// adaptive patches: bicubic Bézier where regular, Gregory at irregular corners).
+  int pieceFaces = 0;
+  int bezierPieces = 0;           ///< regular pieces of those faces as bicubic Bézier patches
+  int bsplinePieces = 0;          ///< deeper regular pieces, evaluated from their B-spline points
+  int gregoryPieces = 0;          ///< Gregory pieces of those faces
+  int piecesRejected = 0;         ///< quads whose pieces disagreed with Bfr (Bfr evaluates them)
   int extraordinaryVertices = 0;  ///< interior valence ≠ regular, or boundary valence ≠ regular
   int creases = 0;                ///< edges with sharpness > 0
   int corners = 0;                ///< vertices with sharpness > 0

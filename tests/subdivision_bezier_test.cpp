@@ -34,8 +34,10 @@ ObjCage LoadCage(const std::string& name) {
 
 std::unique_ptr<SubdivisionSurface> Build(const ObjCage& cage, bool bezier) {
   std::string error;
-  auto s =
-      SubdivisionSurface::Create(cage, SubdivisionOptions{.regularFacesAsBezier = bezier}, error);
+  // Only the regular interior faces change path (the other quads' pieces have their own test,
+  // subdivision_pieces_test.cpp).
+  auto s = SubdivisionSurface::Create(
+      cage, SubdivisionOptions{.regularFacesAsBezier = bezier, .otherQuadsAsPieces = false}, error);
   EXPECT_TRUE(s) << error;
   return s;
 }

@@ -1,0 +1,425 @@
+#include "surfaces/subdivision_pieces.h"
+
+#include "surfaces/normal.h"
+
+#include <opensubdiv/far/patchDescriptor.h>
+#include <opensubdiv/far/patchParam.h>
+#include <opensubdiv/far/patchTableFactory.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/ptexIndices.h>
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+namespace patchlight {
+namespace {
+
+namespace Far = OpenSubdiv::Far;
+
+// Points of a Gregory-basis patch (Far::PatchDescriptor::GREGORY_BASIS).
+constexpr int kGregoryPoints = 20;
+
+// Regular pieces down to this depth become Bézier patches for the vector kernels; deeper ones
+// (the strips along semi-sharp creases, ~97% of the car's pieces over ~3% of its area) are
+// evaluated one point at a time from the shared refined points, which keeps ~1 KB of Bézier
+// net per piece off the memory bill (123,000 pieces on the car).
+constexpr int kMaxBezierDepth = 3;
+
+// The uniform cubic B-spline basis at t and its first and second derivatives (Far's
+// EvalBSplineCurve).
+void BSplineBasis(double t, double w[4], double d[4], double dd[4]) {
+  const double t2 = t * t, t3 = t2 * t, s = 1.0 - t;
+  w[0] = s * s * s / 6.0;
+  w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
+  w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
+  w[3] = t3 / 6.0;
+  d[0] = -0.5 * s * s;
+  d[1] = 1.5 * t2 - 2.0 * t;
+  d[2] = -1.5 * t2 + t + 0.5;
+  d[3] = 0.5 * t2;
+  dd[0] = s;
+  dd[1] = 3.0 * t - 2.0;
+  dd[2] = 1.0 - 3.0 * t;
+  dd[3] = t;
+}
+
+// A point in the form Far's PrimvarRefiner and stencil tables interpolate.
+struct FarPoint {
+  double xyz[3];
+  void Clear(void* = nullptr) { xyz[0] = xyz[1] = xyz[2] = 0.0; }
+  void AddWithWeight(const FarPoint& src, double weight) {
+    for (int k = 0; k < 3; ++k) xyz[k] += weight * src.xyz[k];
+  }
+  glm::dvec3 Vec() const { return glm::dvec3(xyz[0], xyz[1], xyz[2]); }
+};
+
+// A regular piece's 16 B-spline points (4×4 row-major, u along a row, the piece at [1..2]²)
+// → its bicubic Bézier net. First the phantom rows and columns of a boundary mask: Far's
+// regular basis folds the weight of each phantom point onto its two inner neighbours
+// (w[inner] −= w, w[edge] += 2w), which is evaluating with the phantom point 2·edge − inner;
+// bit 0 is the row v = 0, bit 1 the column u = 1, bit 2 the row v = 1, bit 3 the column u = 0.
+// Linear extrapolation in u and in v commute, so corners come out the same in either order.
+// Then bez = M·G·Mᵀ with M the uniform cubic B-spline → Bézier matrix.
+void ExtrapolatePhantomPoints(std::array<glm::dvec3, 16>& g, int boundary) {
+  auto at = [&](int i, int j) -> glm::dvec3& { return g[4 * i + j]; };
+  if (boundary & 1)
+    for (int j = 0; j < 4; ++j) at(0, j) = 2.0 * at(1, j) - at(2, j);
+  if (boundary & 4)
+    for (int j = 0; j < 4; ++j) at(3, j) = 2.0 * at(2, j) - at(1, j);
+  if (boundary & 8)
+    for (int i = 0; i < 4; ++i) at(i, 0) = 2.0 * at(i, 1) - at(i, 2);
+  if (boundary & 2)
+    for (int i = 0; i < 4; ++i) at(i, 3) = 2.0 * at(i, 2) - at(i, 1);
+}
+
+std::vector<glm::dvec3> BSplinePieceAsBezier(std::array<glm::dvec3, 16> g, int boundary) {
+  ExtrapolatePhantomPoints(g, boundary);
+  auto at = [&](int i, int j) -> glm::dvec3& { return g[4 * i + j]; };
+  static constexpr double m[4][4] = {{1 / 6.0, 4 / 6.0, 1 / 6.0, 0},
+                                     {0, 4 / 6.0, 2 / 6.0, 0},
+                                     {0, 2 / 6.0, 4 / 6.0, 0},
+                                     {0, 1 / 6.0, 4 / 6.0, 1 / 6.0}};
+  std::vector<glm::dvec3> bez(16, glm::dvec3(0.0));
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) bez[4 * i + j] += m[i][a] * m[j][b] * at(a, b);
+  return bez;
+}
+
+glm::dvec2 ClampUnit(glm::dvec2 st) {
+  for (int k = 0; k < 2; ++k) st[k] = std::isnan(st[k]) ? 0.0 : std::clamp(st[k], 0.0, 1.0);
+  return st;
+}
+
+}  // namespace
+
+SubdivisionPieces::SubdivisionPieces(Far::TopologyRefiner& refiner,
+                                     const SubdivisionOptions& options,
+                                     std::span<const glm::dvec3> positions) {
+  // Bfr's PatchTreeBuilder: the sharp level is the isolation level, the smooth one (never
+  // deeper) the secondary level; infinitely sharp patches, no single-crease patches.
+  const int sharp = options.approxLevelSharp;
+  const int smooth = std::min(options.approxLevelSmooth, sharp);
+  Far::TopologyRefiner::AdaptiveOptions adaptive(sharp);
+  adaptive.SetSecondaryLevel(smooth);
+  adaptive.useInfSharpPatch = true;
+  adaptive.useSingleCreasePatch = false;
+  adaptive.considerFVarChannels = false;
+  refiner.RefineAdaptive(adaptive);
+
+  // Bfr's Far::PatchBuilder options: regular B-spline patches, Gregory irregular ones, no
+  // sharp patches approximating smooth corners; double precision.
+  Far::PatchTableFactory::Options patchOptions(sharp);
+  patchOptions.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
+  patchOptions.SetPatchPrecision<double>();
+  patchOptions.useInfSharpPatch = true;
+  patchOptions.useSingleCreasePatch = false;
+  patchOptions.generateLegacySharpCornerPatches = false;
+  patchOptions.shareEndCapPatchPoints = false;
+  patchOptions.generateVaryingTables = false;
+  patchOptions.generateVaryingLocalPoints = false;
+  table_.reset(Far::PatchTableFactory::Create(refiner, patchOptions));
+  map_ = std::make_unique<Far::PatchMap>(*table_);
+
+  // Every level's points, then the Gregory patches' local points (Far's tutorial layout).
+  const int numRefined = refiner.GetNumVerticesTotal();
+  std::vector<FarPoint> points(static_cast<std::size_t>(numRefined) + table_->GetNumLocalPoints());
+  for (std::size_t v = 0; v < positions.size(); ++v)
+    points[v] = {{positions[v].x, positions[v].y, positions[v].z}};
+  Far::PrimvarRefinerReal<double> primvar(refiner);
+  FarPoint* src = points.data();
+  for (int level = 1; level < refiner.GetNumLevels(); ++level) {
+    FarPoint* dst = src + refiner.GetLevel(level - 1).GetNumVertices();
+    primvar.Interpolate(level, src, dst);
+    src = dst;
+  }
+  // Not PatchTable::ComputeLocalPointValues: in OpenSubdiv 3.5 it reads the stencil table as
+  // float whatever its precision (here double), which gives garbage points.
+  if (table_->GetNumLocalPoints() > 0)
+    table_->GetLocalPointStencilTable<double>()->UpdateValues(points.data(),
+                                                              points.data() + numRefined);
+
+  // Base faces by ptex face: a quad has one ptex face; an N-gon's sub-faces stay Bfr's.
+  const Far::TopologyLevel& base = refiner.GetLevel(0);
+  const int numFaces = base.GetNumFaces();
+  const Far::PtexIndices ptex(refiner);
+  std::vector<int> ptexFace(ptex.GetNumFaces(), -1);
+  facePtex_.assign(numFaces, -1);
+  for (int f = 0; f < numFaces; ++f) {
+    if (base.GetFaceVertices(f).size() != 4 || base.IsFaceHole(f)) continue;
+    facePtex_[f] = ptex.GetFaceId(f);
+    ptexFace[facePtex_[f]] = f;
+  }
+
+  facePieces_.assign(numFaces, {});
+  faceBezierPieces_.assign(numFaces, 0);
+  std::vector<bool> unsupported(numFaces, false);
+  pieces_.resize(table_->GetNumPatchesTotal());
+  for (int a = 0, index = 0; a < table_->GetNumPatchArrays(); ++a) {
+    const Far::PatchDescriptor::Type type = table_->GetPatchArrayDescriptor(a).GetType();
+    for (int p = 0; p < table_->GetNumPatches(a); ++p, ++index) {
+      const Far::PatchParam param = table_->GetPatchParam(a, p);
+      const int f = ptexFace[param.GetFaceId()];
+      if (f < 0) continue;
+      facePieces_[f].push_back(index);
+      const Far::ConstIndexArray cvs = table_->GetPatchVertices(a, p);
+      Piece& piece = pieces_[index];
+      if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16 &&
+          param.GetDepth() > kMaxBezierDepth) {
+        piece.bspline = true;
+        piece.boundary = static_cast<std::uint8_t>(param.GetBoundary());
+      } else if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16) {
+        std::array<glm::dvec3, 16> g;
+        for (int k = 0; k < 16; ++k)
+          g[k] = cvs[k] >= 0 ? points[cvs[k]].Vec() : glm::dvec3(0.0);  // phantom: replaced
+        piece.bezier = static_cast<int>(bezier_.size());
+        piece.rank = static_cast<std::uint16_t>(faceBezierPieces_[f]++);
+        bezier_.emplace_back(3, 3, BSplinePieceAsBezier(g, param.GetBoundary()));
+      } else if (type == Far::PatchDescriptor::GREGORY_BASIS && cvs.size() == kGregoryPoints) {
+        pieces_[index].gregory = static_cast<int>(gregoryPoints_.size() / kGregoryPoints);
+        for (int k = 0; k < kGregoryPoints; ++k) gregoryPoints_.push_back(points[cvs[k]].Vec());
+      } else {
+        unsupported[f] = true;  // any other patch type: Bfr evaluates the face
+      }
+    }
+  }
+  for (int f = 0; f < numFaces; ++f)
+    if (unsupported[f] || facePieces_[f].empty()) Drop(f);
+  // The deep regular pieces read the refined points (not the local points) directly.
+  if (std::any_of(pieces_.begin(), pieces_.end(), [](const Piece& p) { return p.bspline; })) {
+    refinedPoints_.resize(numRefined);
+    for (int v = 0; v < numRefined; ++v) refinedPoints_[v] = points[v].Vec();
+  }
+}
+
+SubdivisionPieces::~SubdivisionPieces() = default;
+
+bool SubdivisionPieces::Covers(int face) const {
+  return face >= 0 && face < static_cast<int>(facePtex_.size()) && facePtex_[face] >= 0;
+}
+
+void SubdivisionPieces::Drop(int face) {
+  facePtex_[face] = -1;
+  facePieces_[face].clear();
+}
+
+int SubdivisionPieces::NumBezierPieces(int face) const {
+  return static_cast<int>(std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
+                                        [&](int p) { return pieces_[p].bezier >= 0; }));
+}
+
+int SubdivisionPieces::NumBSplinePieces(int face) const {
+  return static_cast<int>(std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
+                                        [&](int p) { return pieces_[p].bspline; }));
+}
+
+int SubdivisionPieces::NumGregoryPieces(int face) const {
+  return static_cast<int>(std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
+                                        [&](int p) { return pieces_[p].gregory >= 0; }));
+}
+
+std::vector<glm::dvec2> SubdivisionPieces::CheckPoints(int face) const {
+  std::vector<glm::dvec2> uv;
+  for (int p : facePieces_[face]) {
+    double u = 0.3, v = 0.6;  // off the piece's diagonals and midlines
+    table_->GetPatchParamTable()[p].Unnormalize(u, v);
+    uv.emplace_back(u, v);
+  }
+  return uv;
+}
+
+void SubdivisionPieces::EvaluateGregory(const Far::PatchTable::PatchHandle& handle, int gregory,
+                                        glm::dvec2 uv, glm::dvec2 st, double scale,
+                                        double lengthScale, SurfaceSample& out,
+                                        SecondDerivatives* second) const {
+  // Far's basis normalizes (u,v) into the piece and scales derivatives to the face's (u,v).
+  double w[kGregoryPoints], wu[kGregoryPoints], wv[kGregoryPoints];
+  double wuu[kGregoryPoints], wuv[kGregoryPoints], wvv[kGregoryPoints];
+  const glm::dvec3* cv = gregoryPoints_.data() + std::size_t(gregory) * kGregoryPoints;
+  table_->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv);
+  out.P = out.dPdu = out.dPdv = glm::dvec3(0.0);
+  for (int k = 0; k < kGregoryPoints; ++k) {
+    out.P += w[k] * cv[k];
+    out.dPdu += wu[k] * cv[k];
+    out.dPdv += wv[k] * cv[k];
+  }
+  out.dPdu *= scale;
+  out.dPdv *= scale;
+  SecondDerivatives d2;
+  if (second != nullptr || IsDegenerate(out.dPdu, out.dPdv, lengthScale)) {
+    table_->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv, wuu, wuv, wvv);
+    for (int k = 0; k < kGregoryPoints; ++k) {
+      d2.d2Pduu += wuu[k] * cv[k];
+      d2.d2Pduv += wuv[k] * cv[k];
+      d2.d2Pdvv += wvv[k] * cv[k];
+    }
+    d2.d2Pduu *= scale * scale;
+    d2.d2Pduv *= scale * scale;
+    d2.d2Pdvv *= scale * scale;
+    if (second != nullptr) *second = d2;
+  }
+  ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
+}
+
+void SubdivisionPieces::EvaluateBSpline(const Far::PatchTable::PatchHandle& handle, int boundary,
+                                        glm::dvec2 uv, glm::dvec2 st, double scale,
+                                        double lengthScale, SurfaceSample& out,
+                                        SecondDerivatives* second) const {
+  const Far::ConstIndexArray cvs = table_->GetPatchVertices(handle);
+  std::array<glm::dvec3, 16> g;
+  for (int k = 0; k < 16; ++k) g[k] = cvs[k] >= 0 ? refinedPoints_[cvs[k]] : glm::dvec3(0.0);
+  ExtrapolatePhantomPoints(g, boundary);
+  const Far::PatchParam param = table_->GetPatchParam(handle);
+  double s = uv.x, t = uv.y;
+  param.Normalize(s, t);
+  const double d1 = scale / param.GetParamFraction();
+  double wu[4], du[4], ddu[4], wv[4], dv[4], ddv[4];
+  BSplineBasis(s, wu, du, ddu);
+  BSplineBasis(t, wv, dv, ddv);
+  // Rows first (u along a row), then across them.
+  glm::dvec3 row[4], rowU[4], rowUU[4];
+  for (int i = 0; i < 4; ++i) {
+    row[i] = rowU[i] = rowUU[i] = glm::dvec3(0.0);
+    for (int j = 0; j < 4; ++j) {
+      row[i] += wu[j] * g[4 * i + j];
+      rowU[i] += du[j] * g[4 * i + j];
+      rowUU[i] += ddu[j] * g[4 * i + j];
+    }
+  }
+  out.P = out.dPdu = out.dPdv = glm::dvec3(0.0);
+  SecondDerivatives d2;
+  for (int i = 0; i < 4; ++i) {
+    out.P += wv[i] * row[i];
+    out.dPdu += wv[i] * rowU[i];
+    out.dPdv += dv[i] * row[i];
+    d2.d2Pduu += wv[i] * rowUU[i];
+    d2.d2Pduv += dv[i] * rowU[i];
+    d2.d2Pdvv += ddv[i] * row[i];
+  }
+  out.dPdu *= d1;
+  out.dPdv *= d1;
+  d2.d2Pduu *= d1 * d1;
+  d2.d2Pduv *= d1 * d1;
+  d2.d2Pdvv *= d1 * d1;
+  if (second != nullptr) *second = d2;
+  ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
+}
+
+void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
+                                 double scale, double lengthScale, std::span<SurfaceSample> out,
+                                 std::span<SecondDerivatives> second) const {
+  assert(Covers(face));
+  assert(out.size() == st.size() && (second.empty() || second.size() == st.size()));
+  const int ptexFace = facePtex_[face];
+  // Gregory and deep regular pieces evaluate point by point as they are found; points in
+  // Bézier pieces are collected, grouped by piece (a counting sort over the face's few Bézier
+  // pieces) and evaluated a batch per piece.
+  thread_local std::vector<int> bezierPoint, bezierRank, order, count;
+  thread_local std::vector<glm::dvec2> local;
+  thread_local std::vector<SurfaceSample> batch;
+  thread_local std::vector<SecondDerivatives> batch2;
+  thread_local std::vector<const Far::PatchTable::PatchHandle*> bezierHandle;
+  thread_local std::vector<glm::dvec2> groupUv;
+  bezierPoint.clear();
+  bezierHandle.clear();
+  bezierRank.clear();
+  local.clear();
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    const glm::dvec2 s = ClampUnit(st[k]);
+    const glm::dvec2 uv = ClampUnit(origin + scale * s);
+    const Far::PatchTable::PatchHandle* h = map_->FindPatch(ptexFace, uv.x, uv.y);
+    assert(h != nullptr);  // the pieces of a covered face tile it
+    const Piece& piece = pieces_[h->patchIndex];
+    SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
+    if (piece.bezier >= 0) {
+      bezierPoint.push_back(static_cast<int>(k));
+      bezierRank.push_back(piece.rank);
+      bezierHandle.push_back(h);
+      local.push_back(uv);
+    } else if (piece.gregory >= 0) {
+      EvaluateGregory(*h, piece.gregory, uv, s, scale, lengthScale, out[k], d2);
+    } else {
+      EvaluateBSpline(*h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
+    }
+  }
+  const std::size_t m = bezierPoint.size();
+  if (m == 0) return;
+  if (m == st.size() && std::all_of(bezierRank.begin(), bezierRank.end(),
+                                    [&](int r) { return r == bezierRank[0]; })) {
+    // One Bézier piece takes every point: straight into `out`, no grouping or copies.
+    const Far::PatchParam param = table_->GetPatchParam(*bezierHandle[0]);
+    const double d1 = scale / param.GetParamFraction();
+    for (glm::dvec2& uv : local) param.Normalize(uv.x, uv.y);
+    bezier_[pieces_[bezierHandle[0]->patchIndex].bezier].Evaluate(local, out, second);
+    if (d1 != 1.0) {
+      for (SurfaceSample& o : out) o.dPdu *= d1, o.dPdv *= d1;
+      for (SecondDerivatives& d2 : second)
+        d2.d2Pduu *= d1 * d1, d2.d2Pduv *= d1 * d1, d2.d2Pdvv *= d1 * d1;
+    }
+    return;
+  }
+  const int ranks = faceBezierPieces_[face];
+  count.assign(ranks + 1, 0);
+  for (std::size_t j = 0; j < m; ++j) ++count[bezierRank[j] + 1];
+  for (int r = 0; r < ranks; ++r) count[r + 1] += count[r];
+  order.resize(m);
+  for (std::size_t j = 0; j < m; ++j) order[count[bezierRank[j]]++] = static_cast<int>(j);
+  // count[r] is now the end of group r (and the start of group r + 1).
+  batch.resize(m);
+  batch2.resize(second.empty() ? 0 : m);
+  for (std::size_t begin = 0; begin < m;) {
+    const int rank = bezierRank[order[begin]];
+    const std::size_t end = static_cast<std::size_t>(count[rank]);
+    const Far::PatchTable::PatchHandle* h = bezierHandle[order[begin]];
+    const Far::PatchParam param = table_->GetPatchParam(*h);
+    const BezierPatch& bezier = bezier_[pieces_[h->patchIndex].bezier];
+    // The piece's own (s,t): the face's (u,v) normalized into it, exactly (powers of two).
+    const double d1 = scale / param.GetParamFraction();  // d/dst = scale·2^depth·d/dpiece
+    const std::size_t n = end - begin;
+    groupUv.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      double u = local[order[begin + j]].x, v = local[order[begin + j]].y;
+      param.Normalize(u, v);
+      groupUv[j] = {u, v};
+    }
+    const std::span<SurfaceSample> outs = std::span(batch).subspan(begin, n);
+    const std::span<SecondDerivatives> outs2 =
+        second.empty() ? std::span<SecondDerivatives>() : std::span(batch2).subspan(begin, n);
+    bezier.Evaluate(groupUv, outs, outs2);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t k = bezierPoint[order[begin + j]];
+      SurfaceSample& o = out[k];
+      o = outs[j];
+      o.dPdu *= d1;
+      o.dPdv *= d1;
+      if (!second.empty()) {
+        SecondDerivatives& d2 = second[k];
+        d2 = outs2[j];
+        d2.d2Pduu *= d1 * d1;
+        d2.d2Pduv *= d1 * d1;
+        d2.d2Pdvv *= d1 * d1;
+      }
+    }
+    begin = end;
+  }
+}
+
+std::size_t SubdivisionPieces::MemoryBytes() const {
+  std::size_t bytes = pieces_.capacity() * sizeof(Piece) +
+                      gregoryPoints_.capacity() * sizeof(glm::dvec3) +
+                      refinedPoints_.capacity() * sizeof(glm::dvec3) +
+                      table_->GetPatchControlVerticesTable().capacity() * sizeof(int) +
+                      table_->GetPatchParamTable().capacity() * sizeof(Far::PatchParam);
+  for (const BezierPatch& b : bezier_)
+    bytes +=
+        sizeof(BezierPatch) + b.Points().capacity() * (sizeof(glm::dvec3) + sizeof(glm::dvec4));
+  for (const std::vector<int>& f : facePieces_) bytes += f.capacity() * sizeof(int);
+  return bytes;
+}
+
+}  // namespace patchlight

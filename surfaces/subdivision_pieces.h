@@ -1,0 +1,104 @@
+// patchlight — surfaces: the quad faces of a Catmull-Clark limit surface as the polynomial
+// pieces OpenSubdiv itself evaluates them by. Internal to subdivision_surface.cpp (not
+// installed; OpenSubdiv types appear here).
+//
+// Principles:
+//  - Bfr evaluates an irregular face through a patch tree: Far's adaptive refinement of the
+//    face's neighbourhood (sharp features to approxLevelSharp, smooth irregular ones to
+//    approxLevelSmooth), a bicubic B-spline patch wherever the refined mesh is regular (with
+//    phantom points, as boundary masks, on boundaries and infinitely sharp edges), and a
+//    Gregory patch (20 points) for each corner square that stays irregular. Far's adaptive
+//    PatchTable with Bfr's options (infinitely sharp patches, no single-crease patches, no
+//    legacy sharp corners, Gregory-basis end caps, double precision) builds the same pieces,
+//    for every face of the cage at once, through public API.
+//  - Every regular piece is converted once to a bicubic Bézier patch (phantom rows and columns
+//    extrapolated linearly, as Far's boundary weights do, then the uniform B-spline → Bézier
+//    basis change) and evaluated by BezierPatch's vector kernels. Gregory pieces are evaluated
+//    by Far's own basis (PatchTable::EvaluateBasis), the one Bfr uses.
+//  - A point is found in its piece by Far's PatchMap (a quadtree per face); the points of one
+//    Evaluate call are grouped by piece so each piece evaluates its points as one batch.
+//  - Agreement with Bfr is the caller's to check: SubdivisionSurface compares every covered
+//    face with its Bfr surface inside every piece when it is built and keeps Bfr for a face
+//    that disagrees (Drop).
+//  - Immutable after construction but for Drop; Evaluate is const and thread-safe.
+#pragma once
+
+#include "surfaces/bezier_patch.h"
+#include "surfaces/subdivision_surface.h"
+#include "surfaces/surface.h"
+
+#include <opensubdiv/far/patchMap.h>
+#include <opensubdiv/far/patchTable.h>
+#include <opensubdiv/far/topologyRefiner.h>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace patchlight {
+
+class SubdivisionPieces {
+ public:
+  /// Refines `refiner` (unrefined, Catmull-Clark, built from the cage with `positions`)
+  /// adaptively to the options' approximation levels and builds the pieces of every quad face.
+  SubdivisionPieces(OpenSubdiv::Far::TopologyRefiner& refiner, const SubdivisionOptions& options,
+                    std::span<const glm::dvec3> positions);
+  ~SubdivisionPieces();
+
+  /// True when base face `face` is evaluated here: a quad whose pieces are all regular or
+  /// Gregory patches, and not dropped.
+  bool Covers(int face) const;
+  /// Gives face `face` back to Bfr.
+  void Drop(int face);
+  /// Pieces of the face: regular ones as bicubic Bézier patches (depth ≤ 3) or evaluated from
+  /// their B-spline points (deeper), and Gregory ones.
+  int NumBezierPieces(int face) const;
+  int NumBSplinePieces(int face) const;
+  int NumGregoryPieces(int face) const;
+
+  /// Face coordinates inside every piece of a covered face (one point each, at (0.3, 0.6) of
+  /// the piece), where the caller compares the pieces with Bfr.
+  std::vector<glm::dvec2> CheckPoints(int face) const;
+
+  /// Evaluates covered face `face` at the face coordinates (u,v) = origin + scale·st of each
+  /// st (clamped into [0,1]², NaN to 0), derivatives with respect to st. Gregory pieces take
+  /// the normal rule at `st` with `lengthScale`, as Bfr's evaluation of the face does.
+  void Evaluate(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
+                double lengthScale, std::span<SurfaceSample> out,
+                std::span<SecondDerivatives> second) const;
+
+  /// Bytes kept for evaluation (the patch table's parameters and the pieces' points).
+  std::size_t MemoryBytes() const;
+
+ private:
+  struct Piece {
+    int bezier = -1;            // index into bezier_, or −1
+    int gregory = -1;           // index of its 20 points in gregoryPoints_ (÷ 20), or −1
+    bool bspline = false;       // a deep regular piece, evaluated from refinedPoints_
+    std::uint8_t boundary = 0;  // its boundary mask (Far::PatchParam::GetBoundary)
+    std::uint16_t rank = 0;     // a Bézier piece's number among its face's Bézier pieces
+  };
+  void EvaluateBSpline(const OpenSubdiv::Far::PatchTable::PatchHandle& handle, int boundary,
+                       glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
+                       SurfaceSample& out, SecondDerivatives* second) const;
+  void EvaluateGregory(const OpenSubdiv::Far::PatchTable::PatchHandle& handle, int gregory,
+                       glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
+                       SurfaceSample& out, SecondDerivatives* second) const;
+
+  std::unique_ptr<OpenSubdiv::Far::PatchTable> table_;
+  std::unique_ptr<OpenSubdiv::Far::PatchMap> map_;
+  std::vector<int> facePtex_;                 // base face → its ptex face, −1 if not covered
+  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (patch table indices)
+  std::vector<int> faceBezierPieces_;         // base face → how many of them are Bézier
+  std::vector<Piece> pieces_;                 // by patch table index
+  std::vector<BezierPatch> bezier_;
+  std::vector<glm::dvec3> gregoryPoints_;  // 20 per Gregory piece
+  std::vector<glm::dvec3> refinedPoints_;  // every level's points, for the deep pieces
+};
+
+}  // namespace patchlight

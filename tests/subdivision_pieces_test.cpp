@@ -1,0 +1,206 @@
+// The Catmull-Clark quads that are not regular interior faces, evaluated through the pieces of
+// their Bfr patch trees (surfaces/subdivision_pieces.h: Far's adaptive patches, bicubic Bézier
+// where regular, Gregory at irregular corners) against Bfr evaluating every face: which faces
+// take the path, agreement of everything Evaluate returns (extraordinary corners, boundaries,
+// creases and piece edges included), and the car's image.
+#include "render/renderer.h"
+#include "surfaces/subdivision_surface.h"
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace patchlight {
+namespace {
+
+const std::string kDataDir = std::string(PATCHLIGHT_TEST_DATA_DIR) + "/subdiv/";
+const std::vector<std::string> kShapes{
+    "catmark_car",          "catmark_chaikin1",      "catmark_cube",
+    "catmark_cube_corner0", "catmark_cube_creases0", "catmark_dart_edgecorner",
+    "catmark_edgecorner",   "catmark_gregory_test1", "catmark_pyramid",
+    "catmark_torus",        "catmark_xord_boundary", "catmark_xord_interior"};
+
+ObjCage LoadCage(const std::string& name) {
+  std::string error;
+  auto cage = ReadObjCageFile(kDataDir + name + ".obj", error);
+  EXPECT_TRUE(cage) << error;
+  return cage ? *cage : ObjCage{};
+}
+
+std::unique_ptr<SubdivisionSurface> Build(const ObjCage& cage, bool fast) {
+  std::string error;
+  auto s = SubdivisionSurface::Create(
+      cage, SubdivisionOptions{.regularFacesAsBezier = fast, .otherQuadsAsPieces = fast}, error);
+  EXPECT_TRUE(s) << error;
+  return s;
+}
+
+TEST(SubdivisionPiecesTest, EveryQuadTakesAFastPath) {
+  for (const std::string& name : kShapes) {
+    const ObjCage cage = LoadCage(name);
+    auto fast = Build(cage, true);
+    auto bfr = Build(cage, false);
+    ASSERT_TRUE(fast && bfr) << name;
+    const std::set<int> holes(cage.holes.begin(), cage.holes.end());
+    int quads = 0;
+    for (int f = 0; f < cage.NumFaces(); ++f) quads += cage.faceSizes[f] == 4 && !holes.count(f);
+    // Every quad's pieces agree with Bfr, and every quad is a regular interior Bézier face or
+    // a pieces face; the Bfr-only surface has neither. The exception: one face of
+    // catmark_chaikin1, whose semi-sharp creases follow Chaikin's rule, where Far's refinement
+    // of the whole cage and Bfr's of the face's neighbourhood differ; it stays with Bfr.
+    const int rejected = name == "catmark_chaikin1" ? 1 : 0;
+    EXPECT_EQ(fast->Info().piecesRejected, rejected) << name;
+    EXPECT_EQ(fast->Info().bezierFaces + fast->Info().pieceFaces + rejected, quads) << name;
+    EXPECT_EQ(bfr->Info().pieceFaces, 0) << name;
+    EXPECT_EQ(fast->Info().bezierPieces + fast->Info().gregoryPieces > 0,
+              fast->Info().pieceFaces > 0)
+        << name;
+  }
+  // The car: every face is a quad; its irregular faces are mostly regular pieces.
+  const ObjCage car = LoadCage("catmark_car");
+  const SubdivisionInfo info = Build(car, true)->Info();
+  EXPECT_EQ(info.bezierFaces + info.pieceFaces, car.NumFaces());
+  EXPECT_GT(info.gregoryPieces, 0);
+  EXPECT_GT(info.bezierPieces, 4 * info.gregoryPieces);
+}
+
+double Size(const PatchSet& s) {
+  return glm::length(s.Bounds().Diagonal());
+}
+
+// Evaluation points of a patch: its corners (the extraordinary vertices sit at face corners),
+// edge points, points within 1e-6 and 1e-3 of each corner (inside the Gregory pieces), the
+// dyadic piece edges of the first levels, and random points.
+std::vector<glm::dvec2> TestPoints() {
+  std::vector<glm::dvec2> uv;
+  for (double t : {0.0, 0.25, 0.5, 0.75, 1.0})
+    uv.push_back({t, 0.0}), uv.push_back({t, 1.0}), uv.push_back({0.0, t}), uv.push_back({1.0, t});
+  for (double e : {1e-6, 1e-3, 1.0 / 64})
+    for (glm::dvec2 c : {glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(1, 1), glm::dvec2(0, 1)})
+      uv.push_back(glm::abs(c - glm::dvec2(e, 2 * e)));
+  uv.push_back({0.5, 0.5});
+  uv.push_back({0.25, 0.125});
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  while (uv.size() < 80) uv.push_back({unit(rng), unit(rng)});
+  return uv;
+}
+
+TEST(SubdivisionPiecesTest, PiecesAgreeWithBfr) {
+  // Both sides evaluate the same polynomials (Bézier nets converted from the same B-spline
+  // points) and the same Gregory basis, from points refined in double precision in a different
+  // order (Far's levels and local-point stencils here, Bfr's per-face stencil matrix there),
+  // so they differ by rounding, amplified by 2^depth (≤ 2^6) in first and 4^depth in second
+  // derivatives of the deepest pieces: bounds 1e-11 of the model's size for P, 1e-10 for the
+  // first derivatives, 1e-6 for second derivatives. Unit normals to 5e-8: next to the car's
+  // four degenerate corners the normal turns fast with (u,v), so rounding of the derivatives
+  // moves it by up to 9e-9 there (measured: patch 1504 at 1e-6 from its corner (0,1)), and by
+  // ~1e-11 elsewhere. Measured maxima are printed; a piece built or converted differently from
+  // Bfr's misses by orders more.
+  const std::vector<glm::dvec2> uv = TestPoints();
+  double maxP = 0, maxD = 0, maxN = 0, maxD2 = 0;
+  std::string maxNWhere;
+  for (const std::string& name : kShapes) {
+    const ObjCage cage = LoadCage(name);
+    auto fast = Build(cage, true);
+    auto bfr = Build(cage, false);
+    ASSERT_TRUE(fast && bfr) << name;
+    ASSERT_EQ(fast->NumPatches(), bfr->NumPatches());
+    const double size = Size(*bfr);
+    std::vector<SurfaceSample> a(uv.size()), b(uv.size()), scratch(uv.size());
+    std::vector<SecondDerivatives> a2(uv.size()), b2(uv.size());
+    for (int patch = 0; patch < fast->NumPatches(); ++patch) {
+      fast->Evaluate(patch, uv, a);
+      bfr->Evaluate(patch, uv, b);
+      fast->Evaluate(patch, uv, scratch, a2);
+      bfr->Evaluate(patch, uv, scratch, b2);
+      for (size_t k = 0; k < uv.size(); ++k) {
+        const std::string where = name + " patch " + std::to_string(patch) + " at (" +
+                                  std::to_string(uv[k].x) + ", " + std::to_string(uv[k].y) + ")";
+        maxP = std::max(maxP, glm::length(a[k].P - b[k].P) / size);
+        maxD = std::max({maxD, glm::length(a[k].dPdu - b[k].dPdu) / size,
+                         glm::length(a[k].dPdv - b[k].dPdv) / size});
+        if (glm::length(a[k].N - b[k].N) > maxN) maxNWhere = where;
+        maxN = std::max(maxN, glm::length(a[k].N - b[k].N));
+        maxD2 = std::max({maxD2, glm::length(a2[k].d2Pduu - b2[k].d2Pduu) / size,
+                          glm::length(a2[k].d2Pduv - b2[k].d2Pduv) / size,
+                          glm::length(a2[k].d2Pdvv - b2[k].d2Pdvv) / size});
+        ASSERT_LT(glm::length(a[k].P - b[k].P), 1e-11 * size) << where;
+        ASSERT_LT(glm::length(a[k].dPdu - b[k].dPdu), 1e-10 * size) << where;
+        ASSERT_LT(glm::length(a[k].dPdv - b[k].dPdv), 1e-10 * size) << where;
+        ASSERT_EQ(a[k].normalDefined, b[k].normalDefined) << where;
+        ASSERT_LT(glm::length(a[k].N - b[k].N), 5e-8) << where;
+        ASSERT_LT(glm::length(a2[k].d2Pduu - b2[k].d2Pduu), 1e-6 * size) << where;
+        ASSERT_LT(glm::length(a2[k].d2Pduv - b2[k].d2Pduv), 1e-6 * size) << where;
+        ASSERT_LT(glm::length(a2[k].d2Pdvv - b2[k].d2Pdvv), 1e-6 * size) << where;
+      }
+    }
+    // The whole-face evaluation takes the same path.
+    for (int face = 0; face < cage.NumFaces(); ++face) {
+      if (fast->NumFacePatches(face) == 0 || fast->FaceHasSubFaces(face)) continue;
+      fast->EvaluateFace(face, uv, a);
+      bfr->EvaluateFace(face, uv, b);
+      for (size_t k = 0; k < uv.size(); ++k) {
+        ASSERT_LT(glm::length(a[k].P - b[k].P), 1e-11 * size) << name << " face " << face;
+        ASSERT_LT(glm::length(a[k].N - b[k].N), 5e-8) << name << " face " << face;
+      }
+    }
+  }
+  std::printf(
+      "pieces against Bfr, largest differences: P %.2g, dP %.2g (of the size), N %.2g, "
+      "d2P %.2g\n",
+      maxP, maxD, maxN, maxD2);
+  std::printf("largest normal difference: %s\n", maxNWhere.c_str());
+}
+
+TEST(SubdivisionPiecesTest, CarImageMatchesBfr) {
+  // The car lit per sample, through the fast paths and through Bfr alone. Positions and
+  // normals agree to ~1e-12, so dicing and every shaded value agree to rounding; a sample
+  // whose micropolygon edge passes within rounding of it may change sides, which moves a
+  // pixel by a fraction of one sample's share. Bounds: mean |difference| over all channels
+  // below 1e-5, every pixel within 0.02 (a quarter of one of 4 samples' weight, well under an
+  // 8-bit step's 1/255 · 5).
+  const ObjCage cage = LoadCage("catmark_car");
+  std::shared_ptr<const PatchSet> fast = Build(cage, true);
+  std::shared_ptr<const PatchSet> bfr = Build(cage, false);
+  ASSERT_TRUE(fast && bfr);
+  RenderOptions opt;
+  opt.width = 320;
+  opt.height = 180;
+  opt.samplesPerPixel = 4;
+  opt.shade = ShadeFrequency::PerSample;
+  auto render = [&](std::shared_ptr<const PatchSet> s) {
+    Scene scene;
+    scene.objects.push_back({std::move(s)});
+    scene.autoCamera = true;
+    std::string error;
+    RenderResult r = Render(scene, opt, &error);
+    EXPECT_TRUE(r) << error;
+    return r.image;
+  };
+  const Image a = render(fast), b = render(bfr);
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  double sum = 0.0, worst = 0.0, lit = 0.0;
+  for (size_t k = 0; k < a.rgba.size(); ++k) {
+    const double d = std::abs(double(a.rgba[k]) - double(b.rgba[k]));
+    sum += d;
+    worst = std::max(worst, d);
+    lit += a.rgba[k] > 0.0f ? 1.0 : 0.0;
+  }
+  EXPECT_GT(lit, 0.1 * a.rgba.size());  // the car fills the frame
+  EXPECT_LT(sum / a.rgba.size(), 1e-5);
+  EXPECT_LT(worst, 0.02);
+  std::printf("car image, fast paths against Bfr: mean |difference| %.2g, largest %.2g\n",
+              sum / a.rgba.size(), worst);
+}
+
+}  // namespace
+}  // namespace patchlight
