@@ -23,6 +23,9 @@ namespace Far = OpenSubdiv::Far;
 // Points of a Gregory-basis patch (Far::PatchDescriptor::GREGORY_BASIS).
 constexpr int kGregoryPoints = 20;
 
+// Quads per refiner (SubdivisionPieces' constructor).
+constexpr std::size_t kFacesPerBatch = 128;
+
 // Regular pieces down to this depth become Bézier patches for the vector kernels; deeper ones
 // (the strips along semi-sharp creases, ~97% of the car's pieces over ~3% of its area) are
 // evaluated one point at a time from the shared refined points, which keeps ~1 KB of Bézier
@@ -98,9 +101,43 @@ glm::dvec2 ClampUnit(glm::dvec2 st) {
 
 }  // namespace
 
-SubdivisionPieces::SubdivisionPieces(Far::TopologyRefiner& refiner,
+SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
                                      const SubdivisionOptions& options,
                                      std::span<const glm::dvec3> positions) {
+  // Base faces by ptex face: a quad has one ptex face; an N-gon's sub-faces stay Bfr's.
+  std::vector<int> quads;
+  {
+    const std::unique_ptr<Far::TopologyRefiner> refiner = makeRefiner();
+    const Far::TopologyLevel& base = refiner->GetLevel(0);
+    const int numFaces = base.GetNumFaces();
+    const Far::PtexIndices ptex(*refiner);
+    facePtex_.assign(numFaces, -1);
+    facePart_.assign(numFaces, -1);
+    facePieces_.assign(numFaces, {});
+    faceBezierPieces_.assign(numFaces, 0);
+    for (int f = 0; f < numFaces; ++f) {
+      if (base.GetFaceVertices(f).size() != 4 || base.IsFaceHole(f)) continue;
+      facePtex_[f] = ptex.GetFaceId(f);
+      quads.push_back(f);
+    }
+  }
+  // The faces in batches, each refined by its own refiner: a refiner of the whole car at
+  // level 6 would hold ~60 MB while the pieces are built; a batch's, a tenth of that.
+  std::vector<bool> unsupported(facePtex_.size(), false);
+  for (std::size_t first = 0; first < quads.size(); first += kFacesPerBatch) {
+    const std::size_t count = std::min<std::size_t>(kFacesPerBatch, quads.size() - first);
+    const std::unique_ptr<Far::TopologyRefiner> refiner = makeRefiner();
+    BuildPart(*refiner, std::span(quads).subspan(first, count), options, positions, unsupported);
+  }
+  for (int f = 0; f < static_cast<int>(facePtex_.size()); ++f)
+    if (facePtex_[f] >= 0 && (unsupported[f] || facePieces_[f].empty())) Drop(f);
+}
+
+void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const int> faces,
+                                  const SubdivisionOptions& options,
+                                  std::span<const glm::dvec3> positions,
+                                  std::vector<bool>& unsupported) {
+  const Far::ConstIndexArray selected(faces.data(), static_cast<int>(faces.size()));
   // Bfr's PatchTreeBuilder: the sharp level is the isolation level, the smooth one (never
   // deeper) the secondary level; infinitely sharp patches, no single-crease patches.
   const int sharp = options.approxLevelSharp;
@@ -110,7 +147,7 @@ SubdivisionPieces::SubdivisionPieces(Far::TopologyRefiner& refiner,
   adaptive.useInfSharpPatch = true;
   adaptive.useSingleCreasePatch = false;
   adaptive.considerFVarChannels = false;
-  refiner.RefineAdaptive(adaptive);
+  refiner.RefineAdaptive(adaptive, selected);
 
   // Bfr's Far::PatchBuilder options: regular B-spline patches, Gregory irregular ones, no
   // sharp patches approximating smooth corners; double precision.
@@ -123,12 +160,15 @@ SubdivisionPieces::SubdivisionPieces(Far::TopologyRefiner& refiner,
   patchOptions.shareEndCapPatchPoints = false;
   patchOptions.generateVaryingTables = false;
   patchOptions.generateVaryingLocalPoints = false;
-  table_.reset(Far::PatchTableFactory::Create(refiner, patchOptions));
-  map_ = std::make_unique<Far::PatchMap>(*table_);
+  Part part;
+  part.table.reset(Far::PatchTableFactory::Create(refiner, patchOptions, selected));
+  part.map = std::make_unique<Far::PatchMap>(*part.table);
+  part.pieceOffset = static_cast<int>(pieces_.size());
+  const Far::PatchTable& table = *part.table;
 
   // Every level's points, then the Gregory patches' local points (Far's tutorial layout).
   const int numRefined = refiner.GetNumVerticesTotal();
-  std::vector<FarPoint> points(static_cast<std::size_t>(numRefined) + table_->GetNumLocalPoints());
+  std::vector<FarPoint> points(static_cast<std::size_t>(numRefined) + table.GetNumLocalPoints());
   for (std::size_t v = 0; v < positions.size(); ++v)
     points[v] = {{positions[v].x, positions[v].y, positions[v].z}};
   Far::PrimvarRefinerReal<double> primvar(refiner);
@@ -140,39 +180,30 @@ SubdivisionPieces::SubdivisionPieces(Far::TopologyRefiner& refiner,
   }
   // Not PatchTable::ComputeLocalPointValues: in OpenSubdiv 3.5 it reads the stencil table as
   // float whatever its precision (here double), which gives garbage points.
-  if (table_->GetNumLocalPoints() > 0)
-    table_->GetLocalPointStencilTable<double>()->UpdateValues(points.data(),
-                                                              points.data() + numRefined);
+  if (table.GetNumLocalPoints() > 0)
+    table.GetLocalPointStencilTable<double>()->UpdateValues(points.data(),
+                                                            points.data() + numRefined);
 
-  // Base faces by ptex face: a quad has one ptex face; an N-gon's sub-faces stay Bfr's.
-  const Far::TopologyLevel& base = refiner.GetLevel(0);
-  const int numFaces = base.GetNumFaces();
-  const Far::PtexIndices ptex(refiner);
-  std::vector<int> ptexFace(ptex.GetNumFaces(), -1);
-  facePtex_.assign(numFaces, -1);
-  for (int f = 0; f < numFaces; ++f) {
-    if (base.GetFaceVertices(f).size() != 4 || base.IsFaceHole(f)) continue;
-    facePtex_[f] = ptex.GetFaceId(f);
-    ptexFace[facePtex_[f]] = f;
-  }
-
-  facePieces_.assign(numFaces, {});
-  faceBezierPieces_.assign(numFaces, 0);
-  std::vector<bool> unsupported(numFaces, false);
-  pieces_.resize(table_->GetNumPatchesTotal());
-  for (int a = 0, index = 0; a < table_->GetNumPatchArrays(); ++a) {
-    const Far::PatchDescriptor::Type type = table_->GetPatchArrayDescriptor(a).GetType();
-    for (int p = 0; p < table_->GetNumPatches(a); ++p, ++index) {
-      const Far::PatchParam param = table_->GetPatchParam(a, p);
+  std::vector<int> ptexFace(Far::PtexIndices(refiner).GetNumFaces(), -1);
+  for (int f : faces) ptexFace[facePtex_[f]] = f;
+  const int partIndex = static_cast<int>(parts_.size());
+  pieces_.resize(pieces_.size() + table.GetNumPatchesTotal());
+  bool anyBSpline = false;
+  for (int a = 0, index = part.pieceOffset; a < table.GetNumPatchArrays(); ++a) {
+    const Far::PatchDescriptor::Type type = table.GetPatchArrayDescriptor(a).GetType();
+    for (int p = 0; p < table.GetNumPatches(a); ++p, ++index) {
+      const Far::PatchParam param = table.GetPatchParam(a, p);
       const int f = ptexFace[param.GetFaceId()];
       if (f < 0) continue;
+      facePart_[f] = partIndex;
       facePieces_[f].push_back(index);
-      const Far::ConstIndexArray cvs = table_->GetPatchVertices(a, p);
+      const Far::ConstIndexArray cvs = table.GetPatchVertices(a, p);
       Piece& piece = pieces_[index];
       if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16 &&
           param.GetDepth() > kMaxBezierDepth) {
         piece.bspline = true;
         piece.boundary = static_cast<std::uint8_t>(param.GetBoundary());
+        anyBSpline = true;
       } else if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16) {
         std::array<glm::dvec3, 16> g;
         for (int k = 0; k < 16; ++k)
@@ -181,20 +212,19 @@ SubdivisionPieces::SubdivisionPieces(Far::TopologyRefiner& refiner,
         piece.rank = static_cast<std::uint16_t>(faceBezierPieces_[f]++);
         bezier_.emplace_back(3, 3, BSplinePieceAsBezier(g, param.GetBoundary()));
       } else if (type == Far::PatchDescriptor::GREGORY_BASIS && cvs.size() == kGregoryPoints) {
-        pieces_[index].gregory = static_cast<int>(gregoryPoints_.size() / kGregoryPoints);
+        piece.gregory = static_cast<int>(gregoryPoints_.size() / kGregoryPoints);
         for (int k = 0; k < kGregoryPoints; ++k) gregoryPoints_.push_back(points[cvs[k]].Vec());
       } else {
         unsupported[f] = true;  // any other patch type: Bfr evaluates the face
       }
     }
   }
-  for (int f = 0; f < numFaces; ++f)
-    if (unsupported[f] || facePieces_[f].empty()) Drop(f);
   // The deep regular pieces read the refined points (not the local points) directly.
-  if (std::any_of(pieces_.begin(), pieces_.end(), [](const Piece& p) { return p.bspline; })) {
-    refinedPoints_.resize(numRefined);
-    for (int v = 0; v < numRefined; ++v) refinedPoints_[v] = points[v].Vec();
+  if (anyBSpline) {
+    part.refinedPoints.resize(numRefined);
+    for (int v = 0; v < numRefined; ++v) part.refinedPoints[v] = points[v].Vec();
   }
+  parts_.push_back(std::move(part));
 }
 
 SubdivisionPieces::~SubdivisionPieces() = default;
@@ -205,6 +235,7 @@ bool SubdivisionPieces::Covers(int face) const {
 
 void SubdivisionPieces::Drop(int face) {
   facePtex_[face] = -1;
+  facePart_[face] = -1;
   facePieces_[face].clear();
 }
 
@@ -225,15 +256,17 @@ int SubdivisionPieces::NumGregoryPieces(int face) const {
 
 std::vector<glm::dvec2> SubdivisionPieces::CheckPoints(int face) const {
   std::vector<glm::dvec2> uv;
+  const Part& part = parts_[facePart_[face]];
   for (int p : facePieces_[face]) {
     double u = 0.3, v = 0.6;  // off the piece's diagonals and midlines
-    table_->GetPatchParamTable()[p].Unnormalize(u, v);
+    part.table->GetPatchParamTable()[p - part.pieceOffset].Unnormalize(u, v);
     uv.emplace_back(u, v);
   }
   return uv;
 }
 
-void SubdivisionPieces::EvaluateGregory(const Far::PatchTable::PatchHandle& handle, int gregory,
+void SubdivisionPieces::EvaluateGregory(const Part& part,
+                                        const Far::PatchTable::PatchHandle& handle, int gregory,
                                         glm::dvec2 uv, glm::dvec2 st, double scale,
                                         double lengthScale, SurfaceSample& out,
                                         SecondDerivatives* second) const {
@@ -241,7 +274,7 @@ void SubdivisionPieces::EvaluateGregory(const Far::PatchTable::PatchHandle& hand
   double w[kGregoryPoints], wu[kGregoryPoints], wv[kGregoryPoints];
   double wuu[kGregoryPoints], wuv[kGregoryPoints], wvv[kGregoryPoints];
   const glm::dvec3* cv = gregoryPoints_.data() + std::size_t(gregory) * kGregoryPoints;
-  table_->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv);
+  part.table->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv);
   out.P = out.dPdu = out.dPdv = glm::dvec3(0.0);
   for (int k = 0; k < kGregoryPoints; ++k) {
     out.P += w[k] * cv[k];
@@ -252,7 +285,7 @@ void SubdivisionPieces::EvaluateGregory(const Far::PatchTable::PatchHandle& hand
   out.dPdv *= scale;
   SecondDerivatives d2;
   if (second != nullptr || IsDegenerate(out.dPdu, out.dPdv, lengthScale)) {
-    table_->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv, wuu, wuv, wvv);
+    part.table->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv, wuu, wuv, wvv);
     for (int k = 0; k < kGregoryPoints; ++k) {
       d2.d2Pduu += wuu[k] * cv[k];
       d2.d2Pduv += wuv[k] * cv[k];
@@ -266,15 +299,16 @@ void SubdivisionPieces::EvaluateGregory(const Far::PatchTable::PatchHandle& hand
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
 }
 
-void SubdivisionPieces::EvaluateBSpline(const Far::PatchTable::PatchHandle& handle, int boundary,
+void SubdivisionPieces::EvaluateBSpline(const Part& part,
+                                        const Far::PatchTable::PatchHandle& handle, int boundary,
                                         glm::dvec2 uv, glm::dvec2 st, double scale,
                                         double lengthScale, SurfaceSample& out,
                                         SecondDerivatives* second) const {
-  const Far::ConstIndexArray cvs = table_->GetPatchVertices(handle);
+  const Far::ConstIndexArray cvs = part.table->GetPatchVertices(handle);
   std::array<glm::dvec3, 16> g;
-  for (int k = 0; k < 16; ++k) g[k] = cvs[k] >= 0 ? refinedPoints_[cvs[k]] : glm::dvec3(0.0);
+  for (int k = 0; k < 16; ++k) g[k] = cvs[k] >= 0 ? part.refinedPoints[cvs[k]] : glm::dvec3(0.0);
   ExtrapolatePhantomPoints(g, boundary);
-  const Far::PatchParam param = table_->GetPatchParam(handle);
+  const Far::PatchParam param = part.table->GetPatchParam(handle);
   double s = uv.x, t = uv.y;
   param.Normalize(s, t);
   const double d1 = scale / param.GetParamFraction();
@@ -316,6 +350,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
   assert(Covers(face));
   assert(out.size() == st.size() && (second.empty() || second.size() == st.size()));
   const int ptexFace = facePtex_[face];
+  const Part& part = parts_[facePart_[face]];
   // Gregory and deep regular pieces evaluate point by point as they are found; points in
   // Bézier pieces are collected, grouped by piece (a counting sort over the face's few Bézier
   // pieces) and evaluated a batch per piece.
@@ -332,9 +367,9 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
   for (std::size_t k = 0; k < st.size(); ++k) {
     const glm::dvec2 s = ClampUnit(st[k]);
     const glm::dvec2 uv = ClampUnit(origin + scale * s);
-    const Far::PatchTable::PatchHandle* h = map_->FindPatch(ptexFace, uv.x, uv.y);
+    const Far::PatchTable::PatchHandle* h = part.map->FindPatch(ptexFace, uv.x, uv.y);
     assert(h != nullptr);  // the pieces of a covered face tile it
-    const Piece& piece = pieces_[h->patchIndex];
+    const Piece& piece = pieces_[part.pieceOffset + h->patchIndex];
     SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
     if (piece.bezier >= 0) {
       bezierPoint.push_back(static_cast<int>(k));
@@ -342,9 +377,9 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
       bezierHandle.push_back(h);
       local.push_back(uv);
     } else if (piece.gregory >= 0) {
-      EvaluateGregory(*h, piece.gregory, uv, s, scale, lengthScale, out[k], d2);
+      EvaluateGregory(part, *h, piece.gregory, uv, s, scale, lengthScale, out[k], d2);
     } else {
-      EvaluateBSpline(*h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
+      EvaluateBSpline(part, *h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
     }
   }
   const std::size_t m = bezierPoint.size();
@@ -352,10 +387,11 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
   if (m == st.size() && std::all_of(bezierRank.begin(), bezierRank.end(),
                                     [&](int r) { return r == bezierRank[0]; })) {
     // One Bézier piece takes every point: straight into `out`, no grouping or copies.
-    const Far::PatchParam param = table_->GetPatchParam(*bezierHandle[0]);
+    const Far::PatchParam param = part.table->GetPatchParam(*bezierHandle[0]);
     const double d1 = scale / param.GetParamFraction();
     for (glm::dvec2& uv : local) param.Normalize(uv.x, uv.y);
-    bezier_[pieces_[bezierHandle[0]->patchIndex].bezier].Evaluate(local, out, second);
+    bezier_[pieces_[part.pieceOffset + bezierHandle[0]->patchIndex].bezier].Evaluate(local, out,
+                                                                                     second);
     if (d1 != 1.0) {
       for (SurfaceSample& o : out) o.dPdu *= d1, o.dPdv *= d1;
       for (SecondDerivatives& d2 : second)
@@ -376,8 +412,8 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     const int rank = bezierRank[order[begin]];
     const std::size_t end = static_cast<std::size_t>(count[rank]);
     const Far::PatchTable::PatchHandle* h = bezierHandle[order[begin]];
-    const Far::PatchParam param = table_->GetPatchParam(*h);
-    const BezierPatch& bezier = bezier_[pieces_[h->patchIndex].bezier];
+    const Far::PatchParam param = part.table->GetPatchParam(*h);
+    const BezierPatch& bezier = bezier_[pieces_[part.pieceOffset + h->patchIndex].bezier];
     // The piece's own (s,t): the face's (u,v) normalized into it, exactly (powers of two).
     const double d1 = scale / param.GetParamFraction();  // d/dst = scale·2^depth·d/dpiece
     const std::size_t n = end - begin;
@@ -410,11 +446,12 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
 }
 
 std::size_t SubdivisionPieces::MemoryBytes() const {
-  std::size_t bytes = pieces_.capacity() * sizeof(Piece) +
-                      gregoryPoints_.capacity() * sizeof(glm::dvec3) +
-                      refinedPoints_.capacity() * sizeof(glm::dvec3) +
-                      table_->GetPatchControlVerticesTable().capacity() * sizeof(int) +
-                      table_->GetPatchParamTable().capacity() * sizeof(Far::PatchParam);
+  std::size_t bytes =
+      pieces_.capacity() * sizeof(Piece) + gregoryPoints_.capacity() * sizeof(glm::dvec3);
+  for (const Part& part : parts_)
+    bytes += part.refinedPoints.capacity() * sizeof(glm::dvec3) +
+             part.table->GetPatchControlVerticesTable().capacity() * sizeof(int) +
+             part.table->GetPatchParamTable().capacity() * sizeof(Far::PatchParam);
   for (const BezierPatch& b : bezier_)
     bytes +=
         sizeof(BezierPatch) + b.Points().capacity() * (sizeof(glm::dvec3) + sizeof(glm::dvec4));

@@ -9,14 +9,18 @@
 //    phantom points, as boundary masks, on boundaries and infinitely sharp edges), and a
 //    Gregory patch (20 points) for each corner square that stays irregular. Far's adaptive
 //    PatchTable with Bfr's options (infinitely sharp patches, no single-crease patches, no
-//    legacy sharp corners, Gregory-basis end caps, double precision) builds the same pieces,
-//    for every face of the cage at once, through public API.
-//  - Every regular piece is converted once to a bicubic Bézier patch (phantom rows and columns
-//    extrapolated linearly, as Far's boundary weights do, then the uniform B-spline → Bézier
-//    basis change) and evaluated by BezierPatch's vector kernels. Gregory pieces are evaluated
-//    by Far's own basis (PatchTable::EvaluateBasis), the one Bfr uses.
+//    legacy sharp corners, Gregory-basis end caps, double precision) builds the same pieces
+//    through public API.
+//  - Every regular piece down to depth 3 is converted once to a bicubic Bézier patch (phantom
+//    rows and columns extrapolated linearly, as Far's boundary weights do, then the uniform
+//    B-spline → Bézier basis change) and evaluated by BezierPatch's vector kernels; deeper
+//    ones (the thin strips along semi-sharp creases: many pieces, little area) are evaluated
+//    point by point from their 16 B-spline points, to keep memory down. Gregory pieces are
+//    evaluated by Far's own basis (PatchTable::EvaluateBasis), the one Bfr uses.
 //  - A point is found in its piece by Far's PatchMap (a quadtree per face); the points of one
-//    Evaluate call are grouped by piece so each piece evaluates its points as one batch.
+//    Evaluate call that fall in Bézier pieces are grouped by piece, one kernel batch each.
+//  - The faces are refined in batches (kFacesPerBatch), each by its own refiner, so the
+//    transient refinement of a large cage stays small; each batch keeps its patch table.
 //  - Agreement with Bfr is the caller's to check: SubdivisionSurface compares every covered
 //    face with its Bfr surface inside every piece when it is built and keeps Bfr for a face
 //    that disagrees (Drop).
@@ -36,6 +40,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -44,9 +49,11 @@ namespace patchlight {
 
 class SubdivisionPieces {
  public:
-  /// Refines `refiner` (unrefined, Catmull-Clark, built from the cage with `positions`)
-  /// adaptively to the options' approximation levels and builds the pieces of every quad face.
-  SubdivisionPieces(OpenSubdiv::Far::TopologyRefiner& refiner, const SubdivisionOptions& options,
+  /// A new unrefined Catmull-Clark refiner of the cage.
+  using RefinerFactory = std::function<std::unique_ptr<OpenSubdiv::Far::TopologyRefiner>()>;
+  /// Builds the pieces of every quad face of the cage with `positions`: faces in batches, each
+  /// batch refined adaptively (to the options' approximation levels) by its own refiner.
+  SubdivisionPieces(const RefinerFactory& makeRefiner, const SubdivisionOptions& options,
                     std::span<const glm::dvec3> positions);
   ~SubdivisionPieces();
 
@@ -79,26 +86,35 @@ class SubdivisionPieces {
   struct Piece {
     int bezier = -1;            // index into bezier_, or −1
     int gregory = -1;           // index of its 20 points in gregoryPoints_ (÷ 20), or −1
-    bool bspline = false;       // a deep regular piece, evaluated from refinedPoints_
+    bool bspline = false;       // a deep regular piece, evaluated from its part's points
     std::uint8_t boundary = 0;  // its boundary mask (Far::PatchParam::GetBoundary)
     std::uint16_t rank = 0;     // a Bézier piece's number among its face's Bézier pieces
   };
-  void EvaluateBSpline(const OpenSubdiv::Far::PatchTable::PatchHandle& handle, int boundary,
-                       glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
+  // One batch's patch table, its map and (for the deep pieces) its refined points.
+  struct Part {
+    std::unique_ptr<OpenSubdiv::Far::PatchTable> table;
+    std::unique_ptr<OpenSubdiv::Far::PatchMap> map;
+    std::vector<glm::dvec3> refinedPoints;
+    int pieceOffset = 0;  // pieces_ index of the table's patch 0
+  };
+  void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, std::span<const int> faces,
+                 const SubdivisionOptions& options, std::span<const glm::dvec3> positions,
+                 std::vector<bool>& unsupported);
+  void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
+                       int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
-  void EvaluateGregory(const OpenSubdiv::Far::PatchTable::PatchHandle& handle, int gregory,
-                       glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
+  void EvaluateGregory(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
+                       int gregory, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
 
-  std::unique_ptr<OpenSubdiv::Far::PatchTable> table_;
-  std::unique_ptr<OpenSubdiv::Far::PatchMap> map_;
+  std::vector<Part> parts_;
   std::vector<int> facePtex_;                 // base face → its ptex face, −1 if not covered
-  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (patch table indices)
+  std::vector<int> facePart_;                 // base face → its part, −1 if not covered
+  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (pieces_ indices)
   std::vector<int> faceBezierPieces_;         // base face → how many of them are Bézier
-  std::vector<Piece> pieces_;                 // by patch table index
+  std::vector<Piece> pieces_;                 // by part, then patch table index
   std::vector<BezierPatch> bezier_;
   std::vector<glm::dvec3> gregoryPoints_;  // 20 per Gregory piece
-  std::vector<glm::dvec3> refinedPoints_;  // every level's points, for the deep pieces
 };
 
 }  // namespace patchlight

@@ -398,6 +398,26 @@ bool PiecesAgreeWithBfr(const SubdivisionPieces& pieces, int f, const FaceRecord
   return true;
 }
 
+// Faces evaluated as Bézier patches or through their pieces no longer need their Bfr surface
+// (its patch tree) or its patch points once checked: both are released (on the car ~25 MB, as
+// much as the pieces themselves take), the other faces' points are packed together.
+void ReleaseBfrOfFastFaces(std::vector<FaceRecord>& faces, std::vector<double>& patchPoints) {
+  std::vector<double> kept;
+  for (FaceRecord& rec : faces) {
+    if (rec.numPatches == 0) continue;
+    if (!rec.bezier.empty() || rec.pieces) {
+      rec.surface.Clear();
+      rec.pointOffset = 0;
+      continue;
+    }
+    const std::size_t n = 3 * static_cast<std::size_t>(rec.surface.GetNumPatchPoints());
+    kept.insert(kept.end(), patchPoints.begin() + rec.pointOffset,
+                patchPoints.begin() + rec.pointOffset + n);
+    rec.pointOffset = kept.size() - n;
+  }
+  patchPoints = std::move(kept);
+}
+
 // Counts for `patchlight info`, from the base level of the refiner.
 void CountTopology(const Far::TopologyLevel& level, const ObjCage& cage, int patches,
                    SubdivisionInfo& info) {
@@ -533,9 +553,10 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   NumberPatches(impl->faces, impl->patchFaces);
   CountTopology(refiner->GetLevel(0), cage, static_cast<int>(impl->patchFaces.size()), impl->info);
   // The other Catmull-Clark quads through Far's pieces of Bfr's patch trees, wherever they
-  // agree with Bfr (refining the refiner adaptively: it serves nothing else after this).
+  // agree with Bfr.
   if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
-    impl->pieces = std::make_unique<SubdivisionPieces>(*refiner, options, cage.positions);
+    impl->pieces = std::make_unique<SubdivisionPieces>(
+        [&] { return CreateRefiner(cage, options.scheme); }, options, cage.positions);
     for (int f = 0; f < cage.NumFaces(); ++f) {
       FaceRecord& rec = impl->faces[f];
       if (rec.numPatches == 0 || !rec.bezier.empty() || !impl->pieces->Covers(f)) continue;
@@ -552,6 +573,7 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
     }
     if (impl->info.pieceFaces == 0) impl->pieces.reset();
   }
+  ReleaseBfrOfFastFaces(impl->faces, impl->patchPoints);
   for (const FaceRecord& rec : impl->faces) {
     impl->info.bezierFaces += rec.bezier.empty() ? 0 : 1;
     for (const BezierPatch& b : rec.bezier)
@@ -628,7 +650,9 @@ int SubdivisionSurface::NumFacePatches(int face) const {
 bool SubdivisionSurface::FaceHasSubFaces(int face) const {
   assert(face >= 0 && face < NumFaces());
   const FaceRecord& rec = impl_->faces[face];
-  return rec.numPatches > 0 && rec.surface.GetParameterization().HasSubFaces();
+  // Bézier and pieces faces are quads (their Bfr surface is released once they are built).
+  return rec.numPatches > 0 && rec.bezier.empty() && !rec.pieces &&
+         rec.surface.GetParameterization().HasSubFaces();
 }
 
 void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,

@@ -30,10 +30,11 @@
 //    with the Bézier net's length scale rather than the Bfr points' box, which moves the
 //    degeneracy switch only at points within ~1e-8 of degenerate.
 //  - The other Catmull-Clark quads (boundaries, creases, corners, extraordinary vertices) are
-//    evaluated through the pieces Bfr's patch tree of the face consists of, built for the
-//    whole cage at once by Far's adaptive PatchTable with Bfr's options
-//    (surfaces/subdivision_pieces.h): each regular piece a bicubic Bézier patch through the
-//    vector kernels, each Gregory piece through Far's basis. Every such face is compared with
+//    evaluated through the pieces Bfr's patch tree of the face consists of, built by Far's
+//    adaptive PatchTable with Bfr's options (surfaces/subdivision_pieces.h): regular pieces
+//    as bicubic Bézier patches through the vector kernels (the deepest from their B-spline
+//    points), Gregory pieces through Far's basis. The Bfr surfaces of Bézier and pieces faces
+//    are released once those are checked. Every such face is compared with
 //    its Bfr surface inside every piece when built (1e-9 of its size for P and the first
 //    derivatives); a face that disagreed would stay with Bfr. N-gons, their sub-faces, Loop
 //    and bilinear faces are Bfr's.
@@ -48,9 +49,9 @@
 //    elsewhere they are exact.
 //  - Second derivatives are Bfr's, except that OpenSubdiv 3.5 returns them negated inside the
 //    middle ("rotated") sub-triangles of a Loop patch tree; that sign is corrected here.
-//  - Threading: every face's Bfr::Surface and its patch points are built once, in the
-//    constructor; Evaluate only reads them, so any number of threads may evaluate at once.
-//  - OpenSubdiv types stay in subdivision_surface.cpp.
+//  - Threading: every face's Bfr::Surface (or pieces) and its patch points are built once, in
+//    the constructor; Evaluate only reads them, so any number of threads may evaluate at once.
+//  - OpenSubdiv types stay in subdivision_surface.cpp and its internal subdivision_pieces.*.
 #pragma once
 
 #include "surfaces/obj_cage_reader.h"
@@ -114,7 +115,7 @@ struct SubdivisionInfo {
   int corners = 0;                ///< vertices with sharpness > 0
   int holes = 0;
   int boundaryEdges = 0;
-  std::size_t memoryBytes = 0;  ///< Bfr surfaces + patch points kept for evaluation
+  std::size_t memoryBytes = 0;  ///< Bfr surfaces, patch points and pieces kept for evaluation
 };
 
 /// Which part of a base face a patch covers.
