@@ -316,31 +316,29 @@ void SubdivisionPieces::EvaluateBSpline(const Part& part,
   BSplineBasis(s, wu, du, ddu);
   BSplineBasis(t, wv, dv, ddv);
   // Rows first (u along a row), then across them.
-  glm::dvec3 row[4], rowU[4], rowUU[4];
+  glm::dvec3 row[4], rowU[4];
   for (int i = 0; i < 4; ++i) {
-    row[i] = rowU[i] = rowUU[i] = glm::dvec3(0.0);
-    for (int j = 0; j < 4; ++j) {
-      row[i] += wu[j] * g[4 * i + j];
-      rowU[i] += du[j] * g[4 * i + j];
-      rowUU[i] += ddu[j] * g[4 * i + j];
-    }
+    row[i] = wu[0] * g[4 * i] + wu[1] * g[4 * i + 1] + wu[2] * g[4 * i + 2] + wu[3] * g[4 * i + 3];
+    rowU[i] = du[0] * g[4 * i] + du[1] * g[4 * i + 1] + du[2] * g[4 * i + 2] + du[3] * g[4 * i + 3];
   }
-  out.P = out.dPdu = out.dPdv = glm::dvec3(0.0);
+  out.P = wv[0] * row[0] + wv[1] * row[1] + wv[2] * row[2] + wv[3] * row[3];
+  out.dPdu = d1 * (wv[0] * rowU[0] + wv[1] * rowU[1] + wv[2] * rowU[2] + wv[3] * rowU[3]);
+  out.dPdv = d1 * (dv[0] * row[0] + dv[1] * row[1] + dv[2] * row[2] + dv[3] * row[3]);
+  // Second derivatives only when asked for or when the normal rule needs them.
   SecondDerivatives d2;
-  for (int i = 0; i < 4; ++i) {
-    out.P += wv[i] * row[i];
-    out.dPdu += wv[i] * rowU[i];
-    out.dPdv += dv[i] * row[i];
-    d2.d2Pduu += wv[i] * rowUU[i];
-    d2.d2Pduv += dv[i] * rowU[i];
-    d2.d2Pdvv += ddv[i] * row[i];
+  if (second != nullptr || IsDegenerate(out.dPdu, out.dPdv, lengthScale)) {
+    for (int i = 0; i < 4; ++i) {
+      const glm::dvec3 rowUU =
+          ddu[0] * g[4 * i] + ddu[1] * g[4 * i + 1] + ddu[2] * g[4 * i + 2] + ddu[3] * g[4 * i + 3];
+      d2.d2Pduu += wv[i] * rowUU;
+      d2.d2Pduv += dv[i] * rowU[i];
+      d2.d2Pdvv += ddv[i] * row[i];
+    }
+    d2.d2Pduu *= d1 * d1;
+    d2.d2Pduv *= d1 * d1;
+    d2.d2Pdvv *= d1 * d1;
+    if (second != nullptr) *second = d2;
   }
-  out.dPdu *= d1;
-  out.dPdv *= d1;
-  d2.d2Pduu *= d1 * d1;
-  d2.d2Pduv *= d1 * d1;
-  d2.d2Pdvv *= d1 * d1;
-  if (second != nullptr) *second = d2;
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
 }
 
