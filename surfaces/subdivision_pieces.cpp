@@ -187,6 +187,7 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
   std::vector<int> ptexFace(Far::PtexIndices(refiner).GetNumFaces(), -1);
   for (int f : faces) ptexFace[facePtex_[f]] = f;
   const int partIndex = static_cast<int>(parts_.size());
+  std::vector<double> area(facePtex_.size(), 0.0);  // of each face's pieces (4^−depth each)
   pieces_.resize(pieces_.size() + table.GetNumPatchesTotal());
   bool anyBSpline = false;
   for (int a = 0, index = part.pieceOffset; a < table.GetNumPatchArrays(); ++a) {
@@ -197,6 +198,7 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
       if (f < 0) continue;
       facePart_[f] = partIndex;
       facePieces_[f].push_back(index);
+      area[f] += double(param.GetParamFraction()) * param.GetParamFraction();
       const Far::ConstIndexArray cvs = table.GetPatchVertices(a, p);
       Piece& piece = pieces_[index];
       if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16 &&
@@ -219,6 +221,10 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
       }
     }
   }
+  // Evaluate finds every point of a covered face in one of its pieces: they must tile it
+  // (areas are sums of powers of 4 below 2^53: exact).
+  for (int f : faces)
+    if (area[f] != 1.0) unsupported[f] = true;
   // The deep regular pieces read the refined points (not the local points) directly.
   if (anyBSpline) {
     part.refinedPoints.resize(numRefined);
@@ -366,7 +372,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     const glm::dvec2 s = ClampUnit(st[k]);
     const glm::dvec2 uv = ClampUnit(origin + scale * s);
     const Far::PatchTable::PatchHandle* h = part.map->FindPatch(ptexFace, uv.x, uv.y);
-    assert(h != nullptr);  // the pieces of a covered face tile it
+    assert(h != nullptr);  // the pieces of a covered face tile it (checked when built)
     const Piece& piece = pieces_[part.pieceOffset + h->patchIndex];
     SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
     if (piece.bezier >= 0) {
