@@ -29,6 +29,15 @@
 //    rounding (checked at construction, 1e-11 of the face's size). Their normal rule runs
 //    with the Bézier net's length scale rather than the Bfr points' box, which moves the
 //    degeneracy switch only at points within ~1e-8 of degenerate.
+//  - The other Catmull-Clark quads (boundaries, creases, corners, extraordinary vertices) are
+//    evaluated through the pieces Bfr's patch tree of the face consists of, built by Far's
+//    adaptive PatchTable with Bfr's options (surfaces/subdivision_pieces.h): regular pieces
+//    as bicubic Bézier patches through the vector kernels (the deepest from their B-spline
+//    points), Gregory pieces through Far's basis. The Bfr surfaces of Bézier and pieces faces
+//    are released once those are checked. Every such face is compared with
+//    its Bfr surface inside every piece when built (1e-9 of its size for P and the first
+//    derivatives); a face that disagreed would stay with Bfr. N-gons, their sub-faces, Loop
+//    and bilinear faces are Bfr's.
 //  - Irregular faces are Bfr's approximation at the approximation levels of
 //    SubdivisionOptions (Bfr's defaults: smooth 2, sharp 6); regular faces are exact bicubic
 //    B-spline (Catmull-Clark) or quartic box-spline (Loop) patches.
@@ -40,9 +49,9 @@
 //    elsewhere they are exact.
 //  - Second derivatives are Bfr's, except that OpenSubdiv 3.5 returns them negated inside the
 //    middle ("rotated") sub-triangles of a Loop patch tree; that sign is corrected here.
-//  - Threading: every face's Bfr::Surface and its patch points are built once, in the
-//    constructor; Evaluate only reads them, so any number of threads may evaluate at once.
-//  - OpenSubdiv types stay in subdivision_surface.cpp.
+//  - Threading: every face's Bfr::Surface (or pieces) and its patch points are built once, in
+//    the constructor; Evaluate only reads them, so any number of threads may evaluate at once.
+//  - OpenSubdiv types stay in subdivision_surface.cpp and its internal subdivision_pieces.*.
 #pragma once
 
 #include "surfaces/obj_cage_reader.h"
@@ -80,8 +89,12 @@ struct SubdivisionOptions {
   int approxLevelSmooth = 2;  ///< Bfr's refinement level for smooth irregular features (1..10)
   int approxLevelSharp = 6;   ///< Bfr's refinement level for sharp features (1..10)
   /// Regular interior Catmull-Clark faces as bicubic Bézier patches (the vector kernels);
-  /// false evaluates every face through Bfr (the oracle the tests hold the Bézier path to).
+  /// false evaluates them through Bfr (the oracle the tests hold the Bézier path to).
   bool regularFacesAsBezier = true;
+  /// The other Catmull-Clark quads through the pieces of their Bfr patch trees (Bézier or
+  /// B-spline where regular, Gregory at irregular corners: surfaces/subdivision_pieces.h);
+  /// false evaluates them through Bfr (the oracle of tests/subdivision_pieces_test.cpp).
+  bool otherQuadsAsPieces = true;
 };
 
 /// Counts for `patchlight info`.
@@ -90,12 +103,19 @@ struct SubdivisionInfo {
   int patches = 0;         ///< patches of the PatchSet
   int irregularFaces = 0;  ///< faces Bfr does not represent as a single regular patch
   int bezierFaces = 0;     ///< regular interior Catmull-Clark faces evaluated as Bézier patches
+  /// Other Catmull-Clark quads evaluated through the pieces of their Bfr patch trees (Far's
+  /// adaptive patches: bicubic Bézier where regular, Gregory at irregular corners).
+  int pieceFaces = 0;
+  int bezierPieces = 0;           ///< regular pieces of those faces as bicubic Bézier patches
+  int bsplinePieces = 0;          ///< deeper regular pieces, evaluated from their B-spline points
+  int gregoryPieces = 0;          ///< Gregory pieces of those faces
+  int piecesRejected = 0;         ///< quads whose pieces disagreed with Bfr (Bfr evaluates them)
   int extraordinaryVertices = 0;  ///< interior valence ≠ regular, or boundary valence ≠ regular
   int creases = 0;                ///< edges with sharpness > 0
   int corners = 0;                ///< vertices with sharpness > 0
   int holes = 0;
   int boundaryEdges = 0;
-  std::size_t memoryBytes = 0;  ///< Bfr surfaces + patch points kept for evaluation
+  std::size_t memoryBytes = 0;  ///< Bfr surfaces, patch points and pieces kept for evaluation
 };
 
 /// Which part of a base face a patch covers.
