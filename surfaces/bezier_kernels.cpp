@@ -1,12 +1,16 @@
-// Batched Bézier evaluation, compiled once per Highway target (foreach_target.h re-includes
-// this file with HWY_TARGET set to each instruction set) and dispatched at run time.
+// Batched Bézier evaluation, compiled once per Highway target (foreach_target.h re-includes this
+// file with HWY_TARGET set to each instruction set) and dispatched at run time.
 //
-// Lanes are points: each vector holds one coordinate of `Lanes` points, and every control
-// point coordinate is broadcast. Each operation mirrors one scalar operation of
-// BezierPatch::EvaluateAt (and of glm::cross, glm::dot, glm::normalize and IsDegenerate),
-// in the same order, so a lane's result is the general path's result bit for bit. That is
-// also why a − 0 and 0 − a are computed rather than folded: they decide the sign of zero
-// results. Each sum starts from its first term, as the general path's do.
+// Lanes are points: each vector holds one coordinate of `Lanes` points, and every control point
+// coordinate is broadcast. Each operation mirrors one scalar operation of BezierPatch::EvaluateAt
+// (and of glm::cross, glm::dot, glm::normalize and IsDegenerate), in the same order, so a lane's
+// result is the general path's result bit for bit. That is also why a − 0 and 0 − a are computed
+// rather than folded: they decide the sign of zero results. Each sum starts from its first term, as
+// the general path's do.
+//
+// One pass per block of Lanes points, everything in registers: the bases, the jet, the quotient
+// rule, the normal, then a transpose of the twelve result vectors into the caller's SurfaceSample
+// array (full-width stores of whole samples, no structure-of-arrays buffer).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "surfaces/bezier_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -17,6 +21,7 @@
 #include "surfaces/normal.h"
 
 #include <algorithm>
+#include <utility>
 
 HWY_BEFORE_NAMESPACE();
 namespace patchlight::detail {
@@ -29,6 +34,7 @@ using M = hn::Mask<D>;
 
 // Largest order (degree + 1) per direction: kMaxBezierDegree + 1 of bezier_patch.h.
 constexpr int kMaxOrder = 16;
+constexpr size_t kMaxLanes = hn::MaxLanes(D());
 
 // std::clamp(t, 0, 1) with NaN → 0 (BezierPatch's Clamp01), sign of zero included.
 HWY_INLINE V Clamp01(D d, V t) {
@@ -43,8 +49,8 @@ struct Jet {
   V ax, ay, az, aw, ux, uy, uz, uw, vx, vy, vz, vw;
 };
 
-// The per-row sums r = Σ_j B_j(u)·H_ij and ru = Σ_j B_j'(u)·H_ij folded into the jet:
-// a += B_i(v)·r, au += B_i(v)·ru, av += B_i'(v)·r; row 0 starts the sums.
+// The per-row sums r = Σ_j B_j(u)·H_ij and ru = Σ_j B_j'(u)·H_ij folded into the jet: a +=
+// B_i(v)·r, au += B_i(v)·ru, av += B_i'(v)·r; row 0 starts the sums.
 template <bool kRational>
 HWY_INLINE void FirstRow(V bv, V dv, V rx, V ry, V rz, V rw, V sx, V sy, V sz, V sw, Jet& j) {
   j.ax = hn::Mul(bv, rx), j.ay = hn::Mul(bv, ry), j.az = hn::Mul(bv, rz);
@@ -72,8 +78,8 @@ HWY_INLINE void FoldRow(V bv, V dv, V rx, V ry, V rz, V rw, V sx, V sy, V sz, V 
   }
 }
 
-// One row of a net: r = Σ_j b_j·H_j and ru = Σ_j d_j·H_j, j = 0..n, with the basis at b[j·L]
-// and d[j·L] (L lanes apart).
+// One row of a net: r = Σ_j b_j·H_j and ru = Σ_j d_j·H_j, j = 0..n, with the basis at b[j·L] and
+// d[j·L] (L lanes apart).
 template <bool kRational>
 HWY_INLINE void RowSums(D d, const glm::dvec4* row, int n, const double* b, const double* db, V& rx,
                         V& ry, V& rz, V& rw, V& sx, V& sy, V& sz, V& sw) {
@@ -106,77 +112,152 @@ HWY_INLINE void RowSums(D d, const glm::dvec4* row, int n, const double* b, cons
   }
 }
 
-// Bernstein basis of degree n at t and its derivative, into b[i·L] and db[i·L], i = 0..n:
-// the triangular recurrence B^k_i = (1−t)·B^{k−1}_i + t·B^{k−1}_{i−1} of the general path, then
-// B^n_i' = n·(B^{n−1}_{i−1} − B^{n−1}_i). The general path's "+ 0.0" at i = 0 and its
-// "s·0 +" at i = k add a zero to a non-negative value, which changes no bit, so they are left
-// out; the derivative's zero operands are kept (0 − x is +0 where −x would be −0).
-HWY_INLINE void Bernstein(D d, int n, V t, double* b, double* db) {
+// Bernstein basis of degree N at t and its derivative, into b[i·L] and db[i·L], i = 0..N: the
+// triangular recurrence B^k_i = (1−t)·B^{k−1}_i + t·B^{k−1}_{i−1} of the general path, then B^N_i'
+// = N·(B^{N−1}_{i−1} − B^{N−1}_i). The general path's "+ 0.0" at i = 0 and its "s·0 +" at i = k add
+// a zero to a non-negative value, which changes no bit, so they are left out; the derivative's zero
+// operands are kept (0 − x is +0 where −x would be −0). N is a compile-time constant so the
+// triangle stays in registers (a loop through memory would put a store-to-load round trip on every
+// level of the recurrence's critical path).
+template <int N>
+HWY_INLINE void BernsteinN(D d, V t, double* b, double* db) {
   const size_t L = hn::Lanes(d);
-  HWY_ALIGN double lower[kMaxOrder * hn::MaxLanes(D())];
   const V s = hn::Sub(hn::Set(d, 1.0), t);
-  hn::Store(hn::Set(d, 1.0), d, b);
-  for (int k = 1; k <= n; ++k) {
-    if (k == n)
-      for (int i = 0; i < k; ++i) hn::Store(hn::Load(d, b + i * L), d, lower + i * L);
-    hn::Store(hn::Mul(t, hn::Load(d, b + (k - 1) * L)), d, b + k * L);
-    for (int i = k - 1; i >= 1; --i) {
-      const V cur = hn::Mul(s, hn::Load(d, b + i * L));
-      hn::Store(hn::Add(cur, hn::Mul(t, hn::Load(d, b + (i - 1) * L))), d, b + i * L);
+  V cur[N + 1], lower[N];
+  cur[0] = hn::Set(d, 1.0);
+  HWY_UNROLL(16)
+  for (int k = 1; k <= N; ++k) {
+    if (k == N) {
+      HWY_UNROLL(16)
+      for (int i = 0; i < N; ++i) lower[i] = cur[i];
     }
-    hn::Store(hn::Mul(s, hn::Load(d, b)), d, b);
+    cur[k] = hn::Mul(t, cur[k - 1]);
+    HWY_UNROLL(16)
+    for (int i = k - 1; i >= 1; --i) cur[i] = hn::Add(hn::Mul(s, cur[i]), hn::Mul(t, cur[i - 1]));
+    cur[0] = hn::Mul(s, cur[0]);
   }
-  const V zero = hn::Zero(d), nn = hn::Set(d, static_cast<double>(n));
-  for (int i = 0; i <= n; ++i) {
-    const V a = i >= 1 ? hn::Load(d, lower + (i - 1) * L) : zero;
-    const V c = i <= n - 1 ? hn::Load(d, lower + i * L) : zero;
+  const V zero = hn::Zero(d), nn = hn::Set(d, static_cast<double>(N));
+  HWY_UNROLL(16)
+  for (int i = 0; i <= N; ++i) {
+    const V a = i >= 1 ? lower[i - 1] : zero;
+    const V c = i <= N - 1 ? lower[i] : zero;
+    hn::Store(cur[i], d, b + i * L);
     hn::Store(hn::Mul(nn, hn::Sub(a, c)), d, db + i * L);
   }
 }
 
-// The cubic basis, Bernstein(3) in closed form with the recurrence's operations:
-// B^2 = [s², s·t + t·s, t²], B^3_i = s·B^2_i + t·B^2_{i−1}, B^3_i' = 3·(B^2_{i−1} − B^2_i).
-// (At degree 3 the recurrence computes s·t + t·s for B^2_1 and skips only zero terms.)
+template <int... kN>
+HWY_INLINE void BernsteinSwitch(D d, int n, V t, double* b, double* db,
+                                std::integer_sequence<int, kN...>) {
+  // Exactly one N matches (1 ≤ n ≤ kMaxBezierDegree, checked by BezierPatch).
+  ((n == kN + 1 ? BernsteinN<kN + 1>(d, t, b, db) : void()), ...);
+}
+
+// Not inlined: one copy of the fifteen degrees per target, called once per direction and block.
+HWY_NOINLINE void Bernstein(D d, int n, V t, double* b, double* db) {
+  BernsteinSwitch(d, n, t, b, db, std::make_integer_sequence<int, kMaxOrder - 1>());
+}
+
+// The cubic basis, Bernstein(3) in closed form with the recurrence's operations: B^2 = [s², s·t +
+// t·s, t²], B^3_i = s·B^2_i + t·B^2_{i−1}, B^3_i' = 3·(B^2_{i−1} − B^2_i). (At degree 3 the
+// recurrence computes s·t + t·s for B^2_1 and skips only zero terms.)
 struct CubicBasis {
-  V b0, b1, b2, b3, d0, d1, d2, d3;
+  V b[4], d[4];
 };
 
 HWY_INLINE CubicBasis Cubic(D d, V t) {
   const V s = hn::Sub(hn::Set(d, 1.0), t), zero = hn::Zero(d), three = hn::Set(d, 3.0);
   const V q0 = hn::Mul(s, s), q1 = hn::Add(hn::Mul(s, t), hn::Mul(t, s)), q2 = hn::Mul(t, t);
-  return {hn::Mul(s, q0),
-          hn::Add(hn::Mul(s, q1), hn::Mul(t, q0)),
-          hn::Add(hn::Mul(s, q2), hn::Mul(t, q1)),
-          hn::Mul(t, q2),
-          hn::Mul(three, hn::Sub(zero, q0)),
-          hn::Mul(three, hn::Sub(q0, q1)),
-          hn::Mul(three, hn::Sub(q1, q2)),
-          hn::Mul(three, hn::Sub(q2, zero))};
+  return {{hn::Mul(s, q0), hn::Add(hn::Mul(s, q1), hn::Mul(t, q0)),
+           hn::Add(hn::Mul(s, q2), hn::Mul(t, q1)), hn::Mul(t, q2)},
+          {hn::Mul(three, hn::Sub(zero, q0)), hn::Mul(three, hn::Sub(q0, q1)),
+           hn::Mul(three, hn::Sub(q1, q2)), hn::Mul(three, hn::Sub(q2, zero))}};
 }
 
-// One row of a bicubic net, the basis in registers.
-template <bool kRational>
-HWY_INLINE void CubicRowSums(D d, const glm::dvec4* row, const CubicBasis& c, V& rx, V& ry, V& rz,
-                             V& rw, V& sx, V& sy, V& sz, V& sw) {
-  const V b[4] = {c.b0, c.b1, c.b2, c.b3}, db[4] = {c.d0, c.d1, c.d2, c.d3};
-  rw = sw = hn::Zero(d);
+// A row's sums r = Σ_j b_j·H_j (rx..rw) and ru = Σ_j d_j·H_j (sx..sw).
+struct RowAcc {
+  V rx, ry, rz, rw, sx, sy, sz, sw;
+};
+
+// One row of a bicubic net for B blocks at once (each control point broadcast once for all), the
+// bases in registers.
+template <bool kRational, int B>
+HWY_INLINE void CubicRowSums(D d, const glm::dvec4* row, const CubicBasis* c, RowAcc* acc) {
+  HWY_UNROLL(4)
   for (int j = 0; j < 4; ++j) {
     const V hx = hn::Set(d, row[j].x), hy = hn::Set(d, row[j].y), hz = hn::Set(d, row[j].z);
-    if (j == 0) {
-      rx = hn::Mul(b[0], hx), ry = hn::Mul(b[0], hy), rz = hn::Mul(b[0], hz);
-      sx = hn::Mul(db[0], hx), sy = hn::Mul(db[0], hy), sz = hn::Mul(db[0], hz);
-    } else {
-      rx = hn::Add(rx, hn::Mul(b[j], hx));
-      ry = hn::Add(ry, hn::Mul(b[j], hy));
-      rz = hn::Add(rz, hn::Mul(b[j], hz));
-      sx = hn::Add(sx, hn::Mul(db[j], hx));
-      sy = hn::Add(sy, hn::Mul(db[j], hy));
-      sz = hn::Add(sz, hn::Mul(db[j], hz));
+    const V hw = kRational ? hn::Set(d, row[j].w) : hn::Zero(d);
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) {
+      const V b = c[k].b[j], db = c[k].d[j];
+      RowAcc& a = acc[k];
+      if (j == 0) {
+        a.rx = hn::Mul(b, hx), a.ry = hn::Mul(b, hy), a.rz = hn::Mul(b, hz);
+        a.sx = hn::Mul(db, hx), a.sy = hn::Mul(db, hy), a.sz = hn::Mul(db, hz);
+        a.rw = a.sw = hn::Zero(d);
+        if constexpr (kRational) a.rw = hn::Mul(b, hw), a.sw = hn::Mul(db, hw);
+      } else {
+        a.rx = hn::Add(a.rx, hn::Mul(b, hx));
+        a.ry = hn::Add(a.ry, hn::Mul(b, hy));
+        a.rz = hn::Add(a.rz, hn::Mul(b, hz));
+        a.sx = hn::Add(a.sx, hn::Mul(db, hx));
+        a.sy = hn::Add(a.sy, hn::Mul(db, hy));
+        a.sz = hn::Add(a.sz, hn::Mul(db, hz));
+        if constexpr (kRational) {
+          a.rw = hn::Add(a.rw, hn::Mul(b, hw));
+          a.sw = hn::Add(a.sw, hn::Mul(db, hw));
+        }
+      }
     }
-    if constexpr (kRational) {
-      const V hw = hn::Set(d, row[j].w);
-      rw = j == 0 ? hn::Mul(b[0], hw) : hn::Add(rw, hn::Mul(b[j], hw));
-      sw = j == 0 ? hn::Mul(db[0], hw) : hn::Add(sw, hn::Mul(db[j], hw));
+  }
+}
+
+// Row I of a bicubic net into the jets (rows as separate instantiations, so the v bases are indexed
+// by constants and the jets never leave registers).
+template <bool kRational, int B, int I>
+HWY_INLINE void CubicRow(D d, const glm::dvec4* hom, const CubicBasis* cu, const CubicBasis* cv,
+                         Jet* j) {
+  RowAcc acc[B];
+  CubicRowSums<kRational, B>(d, hom + 4 * I, cu, acc);
+  HWY_UNROLL(2)
+  for (int k = 0; k < B; ++k) {
+    const RowAcc& a = acc[k];
+    if constexpr (I == 0)
+      FirstRow<kRational>(cv[k].b[0], cv[k].d[0], a.rx, a.ry, a.rz, a.rw, a.sx, a.sy, a.sz, a.sw,
+                          j[k]);
+    else
+      FoldRow<kRational>(cv[k].b[I], cv[k].d[I], a.rx, a.ry, a.rz, a.rw, a.sx, a.sy, a.sz, a.sw,
+                         j[k]);
+  }
+}
+
+// The jets of the net at B blocks of points (u[k], v[k]).
+template <bool kRational, bool kBicubic, int B>
+HWY_INLINE void JetsAt(D d, const BezierNetView& net, const V* u, const V* v, Jet* j) {
+  if constexpr (kBicubic) {
+    CubicBasis cu[B], cv[B];
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) cu[k] = Cubic(d, u[k]), cv[k] = Cubic(d, v[k]);
+    CubicRow<kRational, B, 0>(d, net.hom, cu, cv, j);
+    CubicRow<kRational, B, 1>(d, net.hom, cu, cv, j);
+    CubicRow<kRational, B, 2>(d, net.hom, cu, cv, j);
+    CubicRow<kRational, B, 3>(d, net.hom, cu, cv, j);
+  } else {
+    static_assert(B == 1);
+    const size_t L = hn::Lanes(d);
+    HWY_ALIGN double bu[kMaxOrder * kMaxLanes], du[kMaxOrder * kMaxLanes];
+    HWY_ALIGN double bv[kMaxOrder * kMaxLanes], dv[kMaxOrder * kMaxLanes];
+    const int nu = net.degreeU, nv = net.degreeV;
+    Bernstein(d, nu, u[0], bu, du);
+    Bernstein(d, nv, v[0], bv, dv);
+    for (int i = 0; i <= nv; ++i) {
+      V rx, ry, rz, rw, sx, sy, sz, sw;
+      RowSums<kRational>(d, net.hom + i * (nu + 1), nu, bu, du, rx, ry, rz, rw, sx, sy, sz, sw);
+      const V bvi = hn::Load(d, bv + i * L), dvi = hn::Load(d, dv + i * L);
+      if (i == 0)
+        FirstRow<kRational>(bvi, dvi, rx, ry, rz, rw, sx, sy, sz, sw, j[0]);
+      else
+        FoldRow<kRational>(bvi, dvi, rx, ry, rz, rw, sx, sy, sz, sw, j[0]);
     }
   }
 }
@@ -186,15 +267,17 @@ HWY_INLINE V Dot3(V x, V y, V z) {
   return hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
 }
 
-// Where the kernel's result stands: finite derivatives, not degenerate (IsDegenerate's
-// squared tests against tol²·Lu², tol²·Lv² and tol²·|Su|²·|Sv|²), and not on a cone apex's edge.
-struct Finished {
-  V nx, ny, nz;
+// One block's results in SurfaceSample's member order: P, dPdu, dPdv, N (xyz each), and where the
+// kernel finished the point: finite derivatives, not degenerate (IsDegenerate's squared tests
+// against tol²·Lu², tol²·Lv² and tol²·|Su|²·|Sv|²), and not on a cone apex's edge.
+struct Results {
+  V r[12];
   M regular;
 };
 
-HWY_INLINE Finished Normal(D d, const BezierNetView& net, V u, V v, V sux, V suy, V suz, V svx,
-                           V svy, V svz) {
+HWY_INLINE void Normal(D d, const BezierNetView& net, V u, V v, Results& out) {
+  const V sux = out.r[3], suy = out.r[4], suz = out.r[5];
+  const V svx = out.r[6], svy = out.r[7], svz = out.r[8];
   constexpr double kTol2 = kDegenerateTolerance * kDegenerateTolerance;
   const V scaleU2 = hn::Set(d, kTol2 * net.lengthScales.x * net.lengthScales.x);
   const V scaleV2 = hn::Set(d, kTol2 * net.lengthScales.y * net.lengthScales.y);
@@ -214,60 +297,132 @@ HWY_INLINE Finished Normal(D d, const BezierNetView& net, V u, V v, V sux, V suy
   if (net.apex[3]) ok = hn::AndNot(hn::Eq(u, zero), ok);
   // glm::normalize: c · (1 / sqrt(c·c)).
   const V inv = hn::Div(one, hn::Sqrt(c2));
-  return {hn::Mul(cx, inv), hn::Mul(cy, inv), hn::Mul(cz, inv), ok};
+  out.r[9] = hn::Mul(cx, inv);
+  out.r[10] = hn::Mul(cy, inv);
+  out.r[11] = hn::Mul(cz, inv);
+  out.regular = ok;
 }
 
-// One block of Lanes points: the jet of the net at (u,v), then the quotient rule. The results
-// go to soa[c·stride], c = P.xyz, dPdu.xyz, dPdv.xyz, then u and v (the normal pass's input).
-template <bool kRational, bool kBicubic>
-HWY_INLINE void Block(D d, const BezierNetView& net, V u, V v, double* soa, size_t stride) {
+// B blocks of Lanes points: the jets of the net at (u,v), the quotient rule, the normals.
+template <bool kRational, bool kBicubic, int B>
+HWY_INLINE void Blocks(D d, const BezierNetView& net, const V* u, const V* v, Results* out) {
   const V zero = hn::Zero(d);  // every member is assigned by FirstRow; this only quiets GCC
-  Jet j{zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero};
-  if constexpr (kBicubic) {
-    const CubicBasis cu = Cubic(d, u), cv = Cubic(d, v);
-    const V bv[4] = {cv.b0, cv.b1, cv.b2, cv.b3}, dv[4] = {cv.d0, cv.d1, cv.d2, cv.d3};
-    for (int i = 0; i < 4; ++i) {
-      V rx, ry, rz, rw, sx, sy, sz, sw;
-      CubicRowSums<kRational>(d, net.hom + 4 * i, cu, rx, ry, rz, rw, sx, sy, sz, sw);
-      if (i == 0)
-        FirstRow<kRational>(bv[0], dv[0], rx, ry, rz, rw, sx, sy, sz, sw, j);
-      else
-        FoldRow<kRational>(bv[i], dv[i], rx, ry, rz, rw, sx, sy, sz, sw, j);
+  Jet jets[B];
+  HWY_UNROLL(2)
+  for (int k = 0; k < B; ++k)
+    jets[k] = Jet{zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero, zero};
+  JetsAt<kRational, kBicubic, B>(d, net, u, v, jets);
+  HWY_UNROLL(2)
+  for (int k = 0; k < B; ++k) {
+    const Jet& j = jets[k];
+    V* r = out[k].r;
+    if constexpr (kRational) {
+      // Quotient rule: S = a/w, Su = (au − wu·S)/w, Sv = (av − wv·S)/w.
+      const V w = j.aw;
+      r[0] = hn::Div(j.ax, w);
+      r[1] = hn::Div(j.ay, w);
+      r[2] = hn::Div(j.az, w);
+      r[3] = hn::Div(hn::Sub(j.ux, hn::Mul(j.uw, r[0])), w);
+      r[4] = hn::Div(hn::Sub(j.uy, hn::Mul(j.uw, r[1])), w);
+      r[5] = hn::Div(hn::Sub(j.uz, hn::Mul(j.uw, r[2])), w);
+      r[6] = hn::Div(hn::Sub(j.vx, hn::Mul(j.vw, r[0])), w);
+      r[7] = hn::Div(hn::Sub(j.vy, hn::Mul(j.vw, r[1])), w);
+      r[8] = hn::Div(hn::Sub(j.vz, hn::Mul(j.vw, r[2])), w);
+    } else {
+      r[0] = j.ax, r[1] = j.ay, r[2] = j.az;
+      r[3] = j.ux, r[4] = j.uy, r[5] = j.uz;
+      r[6] = j.vx, r[7] = j.vy, r[8] = j.vz;
+    }
+    Normal(d, net, u[k], v[k], out[k]);
+  }
+}
+
+// Any vector width: through a buffer, one double at a time.
+template <class DD>
+HWY_INLINE void StoreSamplesScalar(DD d, const V* r, SurfaceSample* out) {
+  HWY_ALIGN double rows[12][kMaxLanes];
+  for (int c = 0; c < 12; ++c) hn::Store(r[c], d, rows[c]);
+  for (size_t p = 0; p < hn::Lanes(d); ++p)
+    for (int c = 0; c < 12; ++c) reinterpret_cast<double*>(out + p)[c] = rows[c][p];
+}
+
+// The twelve result vectors of a block transposed into Lanes consecutive SurfaceSamples (12
+// doubles, then normalDefined): whole samples written with full-width stores.
+template <class DD>
+HWY_INLINE void StoreSamples(DD d, const Results& res, SurfaceSample* out) {
+  const V* r = res.r;
+  [[maybe_unused]] auto at = [out](size_t p) { return reinterpret_cast<double*>(out + p); };
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // 8×8 transpose of rows 0..7 (unpack pairs of rows, then two rounds of 128-bit block shuffles),
+  // 4×8 of rows 8..11 (unpack, then a two-table permutation of 128-bit blocks).
+  __m512d a[4], b[4];
+  for (int c = 0; c < 4; ++c) {
+    a[c] = _mm512_unpacklo_pd(r[2 * c].raw, r[2 * c + 1].raw);  // lanes 0, 2, 4, 6
+    b[c] = _mm512_unpackhi_pd(r[2 * c].raw, r[2 * c + 1].raw);  // lanes 1, 3, 5, 7
+  }
+  // Lanes (0,4), (2,6) of rows 0-3 and 4-7, then (1,5), (3,7).
+  const __m512d c04 = _mm512_shuffle_f64x2(a[0], a[1], 0x88),
+                c26 = _mm512_shuffle_f64x2(a[0], a[1], 0xDD);
+  const __m512d e04 = _mm512_shuffle_f64x2(a[2], a[3], 0x88),
+                e26 = _mm512_shuffle_f64x2(a[2], a[3], 0xDD);
+  const __m512d c15 = _mm512_shuffle_f64x2(b[0], b[1], 0x88),
+                c37 = _mm512_shuffle_f64x2(b[0], b[1], 0xDD);
+  const __m512d e15 = _mm512_shuffle_f64x2(b[2], b[3], 0x88),
+                e37 = _mm512_shuffle_f64x2(b[2], b[3], 0xDD);
+  _mm512_storeu_pd(at(0), _mm512_shuffle_f64x2(c04, e04, 0x88));
+  _mm512_storeu_pd(at(4), _mm512_shuffle_f64x2(c04, e04, 0xDD));
+  _mm512_storeu_pd(at(2), _mm512_shuffle_f64x2(c26, e26, 0x88));
+  _mm512_storeu_pd(at(6), _mm512_shuffle_f64x2(c26, e26, 0xDD));
+  _mm512_storeu_pd(at(1), _mm512_shuffle_f64x2(c15, e15, 0x88));
+  _mm512_storeu_pd(at(5), _mm512_shuffle_f64x2(c15, e15, 0xDD));
+  _mm512_storeu_pd(at(3), _mm512_shuffle_f64x2(c37, e37, 0x88));
+  _mm512_storeu_pd(at(7), _mm512_shuffle_f64x2(c37, e37, 0xDD));
+  const __m512d a8 = _mm512_unpacklo_pd(r[8].raw, r[9].raw),
+                b8 = _mm512_unpackhi_pd(r[8].raw, r[9].raw);
+  const __m512d a10 = _mm512_unpacklo_pd(r[10].raw, r[11].raw),
+                b10 = _mm512_unpackhi_pd(r[10].raw, r[11].raw);
+  const __m512i lo = _mm512_set_epi64(11, 10, 3, 2, 9, 8, 1, 0);
+  const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 13, 12, 5, 4);
+  const __m512d q02 = _mm512_permutex2var_pd(a8, lo, a10),
+                q46 = _mm512_permutex2var_pd(a8, hi, a10);
+  const __m512d q13 = _mm512_permutex2var_pd(b8, lo, b10),
+                q57 = _mm512_permutex2var_pd(b8, hi, b10);
+  _mm256_storeu_pd(at(0) + 8, _mm512_castpd512_pd256(q02));
+  _mm256_storeu_pd(at(2) + 8, _mm512_extractf64x4_pd(q02, 1));
+  _mm256_storeu_pd(at(4) + 8, _mm512_castpd512_pd256(q46));
+  _mm256_storeu_pd(at(6) + 8, _mm512_extractf64x4_pd(q46, 1));
+  _mm256_storeu_pd(at(1) + 8, _mm512_castpd512_pd256(q13));
+  _mm256_storeu_pd(at(3) + 8, _mm512_extractf64x4_pd(q13, 1));
+  _mm256_storeu_pd(at(5) + 8, _mm512_castpd512_pd256(q57));
+  _mm256_storeu_pd(at(7) + 8, _mm512_extractf64x4_pd(q57, 1));
+  (void)d;
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_AVX2
+  // Three 4×4 transposes (unpack pairs of rows, then swap 128-bit halves).
+  for (int g = 0; g < 3; ++g) {
+    const __m256d l01 = _mm256_unpacklo_pd(r[4 * g].raw, r[4 * g + 1].raw);
+    const __m256d h01 = _mm256_unpackhi_pd(r[4 * g].raw, r[4 * g + 1].raw);
+    const __m256d l23 = _mm256_unpacklo_pd(r[4 * g + 2].raw, r[4 * g + 3].raw);
+    const __m256d h23 = _mm256_unpackhi_pd(r[4 * g + 2].raw, r[4 * g + 3].raw);
+    _mm256_storeu_pd(at(0) + 4 * g, _mm256_permute2f128_pd(l01, l23, 0x20));
+    _mm256_storeu_pd(at(1) + 4 * g, _mm256_permute2f128_pd(h01, h23, 0x20));
+    _mm256_storeu_pd(at(2) + 4 * g, _mm256_permute2f128_pd(l01, l23, 0x31));
+    _mm256_storeu_pd(at(3) + 4 * g, _mm256_permute2f128_pd(h01, h23, 0x31));
+  }
+  (void)d;
+#elif HWY_TARGET != HWY_SCALAR
+  if constexpr (hn::MaxLanes(DD()) == 2) {
+    // Pairs of adjacent members from two rows, interleaved.
+    for (int c = 0; c < 12; c += 2) {
+      hn::StoreU(hn::InterleaveLower(d, r[c], r[c + 1]), d, at(0) + c);
+      hn::StoreU(hn::InterleaveUpper(d, r[c], r[c + 1]), d, at(1) + c);
     }
   } else {
-    const size_t L = hn::Lanes(d);
-    constexpr size_t kL = hn::MaxLanes(D());
-    HWY_ALIGN double bu[kMaxOrder * kL], du[kMaxOrder * kL], bv[kMaxOrder * kL], dv[kMaxOrder * kL];
-    const int nu = net.degreeU, nv = net.degreeV;
-    Bernstein(d, nu, u, bu, du);
-    Bernstein(d, nv, v, bv, dv);
-    for (int i = 0; i <= nv; ++i) {
-      V rx, ry, rz, rw, sx, sy, sz, sw;
-      RowSums<kRational>(d, net.hom + i * (nu + 1), nu, bu, du, rx, ry, rz, rw, sx, sy, sz, sw);
-      const V bvi = hn::Load(d, bv + i * L), dvi = hn::Load(d, dv + i * L);
-      if (i == 0)
-        FirstRow<kRational>(bvi, dvi, rx, ry, rz, rw, sx, sy, sz, sw, j);
-      else
-        FoldRow<kRational>(bvi, dvi, rx, ry, rz, rw, sx, sy, sz, sw, j);
-    }
+    StoreSamplesScalar(d, r, out);
   }
-  V px = j.ax, py = j.ay, pz = j.az, sux = j.ux, suy = j.uy, suz = j.uz, svx = j.vx, svy = j.vy,
-    svz = j.vz;
-  if constexpr (kRational) {
-    // Quotient rule: S = a/w, Su = (au − wu·S)/w, Sv = (av − wv·S)/w.
-    const V w = j.aw;
-    px = hn::Div(j.ax, w);
-    py = hn::Div(j.ay, w);
-    pz = hn::Div(j.az, w);
-    sux = hn::Div(hn::Sub(j.ux, hn::Mul(j.uw, px)), w);
-    suy = hn::Div(hn::Sub(j.uy, hn::Mul(j.uw, py)), w);
-    suz = hn::Div(hn::Sub(j.uz, hn::Mul(j.uw, pz)), w);
-    svx = hn::Div(hn::Sub(j.vx, hn::Mul(j.vw, px)), w);
-    svy = hn::Div(hn::Sub(j.vy, hn::Mul(j.vw, py)), w);
-    svz = hn::Div(hn::Sub(j.vz, hn::Mul(j.vw, pz)), w);
-  }
-  const V parts[11] = {px, py, pz, sux, suy, suz, svx, svy, svz, u, v};
-  for (int c = 0; c < 11; ++c) hn::Store(parts[c], d, soa + c * stride);
+#else
+  StoreSamplesScalar(d, r, out);
+#endif
+  for (size_t p = 0; p < hn::Lanes(d); ++p) out[p].normalDefined = true;
 }
 
 // Lanes (u,v) from interleaved pairs, clamped into the domain.
@@ -277,96 +432,76 @@ HWY_INLINE void LoadUV(D d, const double* pairs, V& u, V& v) {
   v = Clamp01(d, v);
 }
 
-// The whole batch in structure-of-arrays form first, in two passes: the jets (long sums,
-// throughput-bound), then the normals (short, with a square root and a division on the
-// critical path, so independent blocks overlap in the pipeline); then one pass that writes
-// the caller's SurfaceSample array, whose transposing loads read stores long retired, never
-// ones still in flight (which would stall store-to-load forwarding from wide stores).
-template <bool kRational, bool kBicubic>
+// Appends to `fallback` the indices first + l (l < count) of the lanes not finished.
+HWY_INLINE size_t Unfinished(D d, M regular, size_t first, size_t count, std::uint32_t* fallback) {
+  if (hn::AllTrue(d, regular)) return 0;
+  HWY_ALIGN double irregular[kMaxLanes];
+  hn::Store(hn::IfThenZeroElse(regular, hn::Set(d, 1.0)), d, irregular);
+  size_t num = 0;
+  for (size_t l = 0; l < count; ++l)
+    if (irregular[l] != 0.0) fallback[num++] = static_cast<std::uint32_t>(first + l);
+  return num;
+}
+
+// Blocks of Lanes points straight into `out`, kBlocks at a time while they last; the last partial
+// block is padded with the patch centre and goes through a local buffer.
+template <bool kRational, bool kBicubic, int kBlocks>
 size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
            std::uint32_t* fallback) {
   const D d;
   const size_t L = hn::Lanes(d);
-  constexpr size_t kStride = kBezierKernelMaxBatch + hn::MaxLanes(D());
-  // Rows: P.xyz, dPdu.xyz, dPdv.xyz, u, v, then N.xyz; irregular: 1 where the general path
-  // must redo the point.
-  HWY_ALIGN double soa[14 * kStride];
-  HWY_ALIGN double irregular[kStride];
-  size_t k = 0;
-  for (; k + L <= n; k += L) {
-    V u, v;
-    LoadUV(d, &uv[k].x, u, v);
-    Block<kRational, kBicubic>(d, net, u, v, soa + k, kStride);
+  size_t numFallback = 0, k = 0;
+  if constexpr (kBlocks > 1) {
+    for (; k + kBlocks * L <= n; k += kBlocks * L) {
+      V u[kBlocks], v[kBlocks];
+      HWY_UNROLL(2)
+      for (int b = 0; b < kBlocks; ++b) LoadUV(d, &uv[k + b * L].x, u[b], v[b]);
+      Results res[kBlocks];
+      Blocks<kRational, kBicubic, kBlocks>(d, net, u, v, res);
+      HWY_UNROLL(2)
+      for (int b = 0; b < kBlocks; ++b) {
+        StoreSamples(d, res[b], out + k + b * L);
+        numFallback += Unfinished(d, res[b].regular, k + b * L, L, fallback + numFallback);
+      }
+    }
   }
-  if (k < n) {
-    // The last partial block, padded with the patch centre.
-    HWY_ALIGN double pad[2 * hn::MaxLanes(D())];
-    for (size_t l = 0; l < L; ++l) {
-      pad[2 * l] = k + l < n ? uv[k + l].x : 0.5;
-      pad[2 * l + 1] = k + l < n ? uv[k + l].y : 0.5;
+  HWY_ALIGN double pad[2 * kMaxLanes];
+  SurfaceSample tail[kMaxLanes];
+  for (; k < n; k += L) {
+    const size_t count = std::min(L, n - k);
+    const double* pairs = &uv[k].x;
+    SurfaceSample* dst = out + k;
+    if (count < L) {
+      for (size_t l = 0; l < L; ++l) {
+        pad[2 * l] = l < count ? uv[k + l].x : 0.5;
+        pad[2 * l + 1] = l < count ? uv[k + l].y : 0.5;
+      }
+      pairs = pad;
+      dst = tail;
     }
     V u, v;
-    LoadUV(d, pad, u, v);
-    Block<kRational, kBicubic>(d, net, u, v, soa + k, kStride);
+    LoadUV(d, pairs, u, v);
+    Results res;
+    Blocks<kRational, kBicubic, 1>(d, net, &u, &v, &res);
+    StoreSamples(d, res, dst);
+    if (count < L) std::copy(tail, tail + count, out + k);
+    numFallback += Unfinished(d, res.regular, k, count, fallback + numFallback);
   }
-  for (size_t b = 0; b < n; b += L) {
-    const double* in = soa + b;
-    auto row = [&](int c) { return hn::Load(d, in + c * kStride); };
-    const Finished f =
-        Normal(d, net, row(9), row(10), row(3), row(4), row(5), row(6), row(7), row(8));
-    hn::Store(f.nx, d, soa + 11 * kStride + b);
-    hn::Store(f.ny, d, soa + 12 * kStride + b);
-    hn::Store(f.nz, d, soa + 13 * kStride + b);
-    hn::Store(hn::IfThenZeroElse(f.regular, hn::Set(d, 1.0)), d, irregular + b);
-  }
-  // Rows in SurfaceSample's member order: P, dPdu, dPdv, N.
-  static constexpr int kRow[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 11, 12, 13};
-  size_t i = 0;
-#if HWY_TARGET != HWY_SCALAR
-  // Two points at a time: 128-bit pairs of adjacent members (x,y), (z,x), ... taken from two
-  // rows and interleaved, so every store writes two doubles.
-  const hn::Full128<double> d2;
-  for (; i + 2 <= n; i += 2) {
-    double* a = &out[i].P.x;
-    double* b = &out[i + 1].P.x;
-    for (int c = 0; c < 12; c += 2) {
-      const auto lo = hn::LoadU(d2, soa + kRow[c] * kStride + i);
-      const auto hi = hn::LoadU(d2, soa + kRow[c + 1] * kStride + i);
-      hn::StoreU(hn::InterleaveLower(d2, lo, hi), d2, a + c);
-      hn::StoreU(hn::InterleaveUpper(d2, lo, hi), d2, b + c);
-    }
-    out[i].normalDefined = out[i + 1].normalDefined = true;
-  }
-#endif
-  for (; i < n; ++i) {
-    double* a = &out[i].P.x;
-    for (int c = 0; c < 12; ++c) a[c] = soa[kRow[c] * kStride + i];
-    out[i].normalDefined = true;
-  }
-  size_t numFallback = 0;
-  for (size_t j = 0; j < n; ++j)
-    if (irregular[j] != 0.0) fallback[numFallback++] = static_cast<std::uint32_t>(j);
   return numFallback;
 }
 
+// Blocks per iteration of the bicubic kernels: two where there are registers for two (AVX-512's
+// 32), one otherwise.
+constexpr int kCubicBlocks = HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3 ? 2 : 1;
+
 size_t EvaluateRegular(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
                        std::uint32_t* fallback) {
-  if (n > kBezierKernelMaxBatch) {  // the callers chunk; this keeps the stack buffers bounded
-    size_t redo = 0;
-    for (size_t first = 0; first < n; first += kBezierKernelMaxBatch) {
-      const size_t m = std::min(kBezierKernelMaxBatch, n - first);
-      const size_t r = EvaluateRegular(net, uv + first, m, out + first, fallback + redo);
-      for (size_t i = 0; i < r; ++i) fallback[redo + i] += static_cast<std::uint32_t>(first);
-      redo += r;
-    }
-    return redo;
-  }
   const bool bicubic = net.degreeU == 3 && net.degreeV == 3;
   if (net.rational)
-    return bicubic ? Run<true, true>(net, uv, n, out, fallback)
-                   : Run<true, false>(net, uv, n, out, fallback);
-  return bicubic ? Run<false, true>(net, uv, n, out, fallback)
-                 : Run<false, false>(net, uv, n, out, fallback);
+    return bicubic ? Run<true, true, kCubicBlocks>(net, uv, n, out, fallback)
+                   : Run<true, false, 1>(net, uv, n, out, fallback);
+  return bicubic ? Run<false, true, kCubicBlocks>(net, uv, n, out, fallback)
+                 : Run<false, false, 1>(net, uv, n, out, fallback);
 }
 
 std::int64_t ThisTarget() {

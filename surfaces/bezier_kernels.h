@@ -45,8 +45,8 @@ struct BezierNetView {
   std::array<bool, 4> apex{};    ///< cone apex per edge, QuadEdge order (v=0, u=1, v=1, u=0)
 };
 
-/// Points per kernel pass (its structure-of-arrays buffers live on the stack); larger batches
-/// are split.
+/// Points per call as the callers chunk them (their fallback index buffers have this size); the
+/// kernels themselves take any n.
 inline constexpr std::size_t kBezierKernelMaxBatch = 256;
 
 /// Evaluates the points uv[0..n) of `net` (clamped into [0,1]², NaN to 0) into out[0..n) and
