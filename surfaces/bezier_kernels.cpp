@@ -174,60 +174,37 @@ HWY_INLINE CubicBasis Cubic(D d, V t) {
            hn::Mul(three, hn::Sub(q1, q2)), hn::Mul(three, hn::Sub(q2, zero))}};
 }
 
-// A row's sums r = Σ_j b_j·H_j (rx..rw) and ru = Σ_j d_j·H_j (sx..sw).
-struct RowAcc {
-  V rx, ry, rz, rw, sx, sy, sz, sw;
-};
-
-// One row of a bicubic net for B blocks at once (each control point broadcast once for all), the
-// bases in registers.
-template <bool kRational, int B>
-HWY_INLINE void CubicRowSums(D d, const glm::dvec4* row, const CubicBasis* c, RowAcc* acc) {
+// One coordinate c (0..3 = x, y, z, w) of the jets of a bicubic net at B blocks, row by row:
+// the row sums r = Σ_j B_j(u)·H_ij.c and ru = Σ_j B_j'(u)·H_ij.c, folded into a = Σ_i B_i(v)·r,
+// au = Σ_i B_i(v)·ru and av = Σ_i B_i'(v)·r. One coordinate at a time keeps few sums live
+// (3 + 2 per block), so two blocks' bases fit in the registers beside them.
+template <int B>
+HWY_INLINE void CubicCoordinate(D d, const glm::dvec4* hom, int c, const CubicBasis* cu,
+                                const CubicBasis* cv, V* a, V* au, V* av) {
   HWY_UNROLL(4)
-  for (int j = 0; j < 4; ++j) {
-    const V hx = hn::Set(d, row[j].x), hy = hn::Set(d, row[j].y), hz = hn::Set(d, row[j].z);
-    const V hw = kRational ? hn::Set(d, row[j].w) : hn::Zero(d);
-    HWY_UNROLL(2)
-    for (int k = 0; k < B; ++k) {
-      const V b = c[k].b[j], db = c[k].d[j];
-      RowAcc& a = acc[k];
-      if (j == 0) {
-        a.rx = hn::Mul(b, hx), a.ry = hn::Mul(b, hy), a.rz = hn::Mul(b, hz);
-        a.sx = hn::Mul(db, hx), a.sy = hn::Mul(db, hy), a.sz = hn::Mul(db, hz);
-        a.rw = a.sw = hn::Zero(d);
-        if constexpr (kRational) a.rw = hn::Mul(b, hw), a.sw = hn::Mul(db, hw);
-      } else {
-        a.rx = hn::Add(a.rx, hn::Mul(b, hx));
-        a.ry = hn::Add(a.ry, hn::Mul(b, hy));
-        a.rz = hn::Add(a.rz, hn::Mul(b, hz));
-        a.sx = hn::Add(a.sx, hn::Mul(db, hx));
-        a.sy = hn::Add(a.sy, hn::Mul(db, hy));
-        a.sz = hn::Add(a.sz, hn::Mul(db, hz));
-        if constexpr (kRational) {
-          a.rw = hn::Add(a.rw, hn::Mul(b, hw));
-          a.sw = hn::Add(a.sw, hn::Mul(db, hw));
-        }
+  for (int i = 0; i < 4; ++i) {
+    V r[B], ru[B];
+    HWY_UNROLL(4)
+    for (int j = 0; j < 4; ++j) {
+      const V h = hn::Set(d, hom[4 * i + j][c]);
+      HWY_UNROLL(2)
+      for (int k = 0; k < B; ++k) {
+        r[k] = j == 0 ? hn::Mul(cu[k].b[0], h) : hn::Add(r[k], hn::Mul(cu[k].b[j], h));
+        ru[k] = j == 0 ? hn::Mul(cu[k].d[0], h) : hn::Add(ru[k], hn::Mul(cu[k].d[j], h));
       }
     }
-  }
-}
-
-// Row I of a bicubic net into the jets (rows as separate instantiations, so the v bases are indexed
-// by constants and the jets never leave registers).
-template <bool kRational, int B, int I>
-HWY_INLINE void CubicRow(D d, const glm::dvec4* hom, const CubicBasis* cu, const CubicBasis* cv,
-                         Jet* j) {
-  RowAcc acc[B];
-  CubicRowSums<kRational, B>(d, hom + 4 * I, cu, acc);
-  HWY_UNROLL(2)
-  for (int k = 0; k < B; ++k) {
-    const RowAcc& a = acc[k];
-    if constexpr (I == 0)
-      FirstRow<kRational>(cv[k].b[0], cv[k].d[0], a.rx, a.ry, a.rz, a.rw, a.sx, a.sy, a.sz, a.sw,
-                          j[k]);
-    else
-      FoldRow<kRational>(cv[k].b[I], cv[k].d[I], a.rx, a.ry, a.rz, a.rw, a.sx, a.sy, a.sz, a.sw,
-                         j[k]);
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) {
+      if (i == 0) {
+        a[k] = hn::Mul(cv[k].b[0], r[k]);
+        au[k] = hn::Mul(cv[k].b[0], ru[k]);
+        av[k] = hn::Mul(cv[k].d[0], r[k]);
+      } else {
+        a[k] = hn::Add(a[k], hn::Mul(cv[k].b[i], r[k]));
+        au[k] = hn::Add(au[k], hn::Mul(cv[k].b[i], ru[k]));
+        av[k] = hn::Add(av[k], hn::Mul(cv[k].d[i], r[k]));
+      }
+    }
   }
 }
 
@@ -238,10 +215,21 @@ HWY_INLINE void JetsAt(D d, const BezierNetView& net, const V* u, const V* v, Je
     CubicBasis cu[B], cv[B];
     HWY_UNROLL(2)
     for (int k = 0; k < B; ++k) cu[k] = Cubic(d, u[k]), cv[k] = Cubic(d, v[k]);
-    CubicRow<kRational, B, 0>(d, net.hom, cu, cv, j);
-    CubicRow<kRational, B, 1>(d, net.hom, cu, cv, j);
-    CubicRow<kRational, B, 2>(d, net.hom, cu, cv, j);
-    CubicRow<kRational, B, 3>(d, net.hom, cu, cv, j);
+    V a[B], au[B], av[B];
+    CubicCoordinate<B>(d, net.hom, 0, cu, cv, a, au, av);
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) j[k].ax = a[k], j[k].ux = au[k], j[k].vx = av[k];
+    CubicCoordinate<B>(d, net.hom, 1, cu, cv, a, au, av);
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) j[k].ay = a[k], j[k].uy = au[k], j[k].vy = av[k];
+    CubicCoordinate<B>(d, net.hom, 2, cu, cv, a, au, av);
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) j[k].az = a[k], j[k].uz = au[k], j[k].vz = av[k];
+    if constexpr (kRational) {
+      CubicCoordinate<B>(d, net.hom, 3, cu, cv, a, au, av);
+      HWY_UNROLL(2)
+      for (int k = 0; k < B; ++k) j[k].aw = a[k], j[k].uw = au[k], j[k].vw = av[k];
+    }
   } else {
     static_assert(B == 1);
     const size_t L = hn::Lanes(d);
