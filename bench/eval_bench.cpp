@@ -43,19 +43,24 @@ void BM_BicubicEvaluateBatch(benchmark::State& state) {
 BENCHMARK(BM_BicubicEvaluateBatch)->Arg(1)->Arg(16)->Arg(256);
 
 // Double-precision flops of one point of a degree m×n patch with c = 3 (polynomial) or 4
-// (rational, homogeneous) coordinates, counted by hand on the kernels' arithmetic:
-//   row sums Σ_j B_j·H_ij and Σ_j B_j'·H_ij: 2 sums × c × (m+1)(n+1) × 2 (multiply, add);
-//   folding the rows in v into P, ∂P/∂u, ∂P/∂v: 3 × c × (n+1) × 2;
-//   the two bases with derivatives: the recurrence's 3 flops per entry (k(k+1)/2 entries up
-//   to degree k, ≈ 19 for a cubic in closed form) plus 2 per derivative entry;
+// (rational, homogeneous) coordinates, counted on the kernels' arithmetic as executed
+// (surfaces/bezier_kernels.cpp; compares and selects are not counted). Every sum starts from
+// its first term, so a sum of k products is k multiplies and k − 1 additions:
+//   row sums Σ_j B_j·H_ij and Σ_j B_j'·H_ij: 2 sums × c × (n+1) rows × ((m+1) + m);
+//   folding the rows in v into P, ∂P/∂u, ∂P/∂v: 3 × c × ((n+1) + n);
+//   each basis of degree k ≥ 2 with its derivative: s = 1 − t, 3l − 1 flops at each level
+//   l = 2..k of the recurrence, 2 per derivative entry, less what the compiler folds exactly
+//   (level 1's products by one, one of s·t and t·s, the final "B − 0"): 3k(k+1)/2 + k − 1,
+//   20 for the cubic (whose closed form has the same operations);
 //   the quotient rule (rational): 3 divisions + 6 × (multiply, subtract, divide);
-//   cross product 9, three squared lengths 15, the degeneracy tests 3, normalization 5.
-// Bicubic polynomial: 192 + 72 + 2·19 + 32 = 334, docs/performance.md's ≈ 330.
+//   cross product 9, three squared lengths 15, the degeneracy product 2, normalization 5.
+// Bicubic polynomial: 168 + 63 + 2·20 + 31 = 302. (Until December 2026 this counted 334,
+// additions to the zero the sums no longer start from included.)
 double FlopsPerPoint(int m, int n, bool rational) {
   const int c = rational ? 4 : 3;
-  auto basis = [](int k) { return k == 3 ? 19 : 3 * k * (k + 1) / 2 + 2 * (k + 1); };
-  return 4.0 * c * (m + 1) * (n + 1) + 6.0 * c * (n + 1) + basis(m) + basis(n) +
-         (rational ? 21 : 0) + 32;
+  auto basis = [](int k) { return 3 * k * (k + 1) / 2 + k - 1; };
+  return 2.0 * c * (n + 1) * (2 * m + 1) + 3.0 * c * (2 * n + 1) + basis(m) + basis(n) +
+         (rational ? 21 : 0) + 31;
 }
 
 // Random nets in [-1,1]³ (weights in [0.3, 3] when rational), as test models would be.
