@@ -478,17 +478,23 @@ size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSamp
   return numFallback;
 }
 
-// Blocks per iteration of the bicubic kernels: two where there are registers for two (AVX-512's
-// 32), one otherwise.
-constexpr int kCubicBlocks = HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3 ? 2 : 1;
+// Blocks per iteration of the bicubic kernels: two on AVX-512 (32 registers), and on AVX2 (16)
+// for polynomial nets; one where the second block's bases and quotient rule would only spill
+// (rational AVX2: 12% slower with two, polynomial 8% faster, interleaved runs).
+template <bool kRational>
+constexpr int CubicBlocks() {
+  if (HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3) return 2;
+  if (HWY_ARCH_X86 && HWY_TARGET == HWY_AVX2) return kRational ? 1 : 2;
+  return 1;
+}
 
 size_t EvaluateRegular(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
                        std::uint32_t* fallback) {
   const bool bicubic = net.degreeU == 3 && net.degreeV == 3;
   if (net.rational)
-    return bicubic ? Run<true, true, kCubicBlocks>(net, uv, n, out, fallback)
+    return bicubic ? Run<true, true, CubicBlocks<true>()>(net, uv, n, out, fallback)
                    : Run<true, false, 1>(net, uv, n, out, fallback);
-  return bicubic ? Run<false, true, kCubicBlocks>(net, uv, n, out, fallback)
+  return bicubic ? Run<false, true, CubicBlocks<false>()>(net, uv, n, out, fallback)
                  : Run<false, false, 1>(net, uv, n, out, fallback);
 }
 
