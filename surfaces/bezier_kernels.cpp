@@ -294,7 +294,7 @@ HWY_INLINE void Normal(D d, const BezierNetView& net, V u, V v, Results& out) {
 // B blocks of Lanes points: the jets of the net at (u,v), the quotient rule, the normals.
 template <bool kRational, bool kBicubic, int B>
 HWY_INLINE void Blocks(D d, const BezierNetView& net, const V* u, const V* v, Results* out) {
-  const V zero = hn::Zero(d);  // every member is assigned by FirstRow; this only quiets GCC
+  const V zero = hn::Zero(d);  // a polynomial net's w sums stay zero (and unread)
   Jet jets[B];
   HWY_UNROLL(2)
   for (int k = 0; k < B; ++k)
