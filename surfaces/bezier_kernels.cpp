@@ -454,7 +454,10 @@ size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSamp
     }
   }
   HWY_ALIGN double pad[2 * kMaxLanes];
-  SurfaceSample tail[kMaxLanes];
+  // Uninitialized room for one block (SurfaceSample's member initializers would zero it on
+  // every call, a tenth of a one-point batch's time); StoreSamples writes every member.
+  alignas(SurfaceSample) unsigned char tailBytes[sizeof(SurfaceSample) * kMaxLanes];
+  SurfaceSample* tail = reinterpret_cast<SurfaceSample*>(tailBytes);
   for (; k < n; k += L) {
     const size_t count = std::min(L, n - k);
     const double* pairs = &uv[k].x;
