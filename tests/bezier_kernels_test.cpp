@@ -3,7 +3,8 @@
 // The bound is zero: the kernels promise the general path's bits (same IEEE operations in the
 // same order, no fused multiply-add), so positions, derivatives and normals are compared bit
 // for bit, including the sign of zero, at regular points and at the points the kernels hand
-// back (the teapot's collapsed edges, the rational sphere's poles, a cone apex).
+// back (the teapot's collapsed edges, the rational sphere's poles, a cone apex), in batches of
+// every size that splits differently into vector blocks.
 #include "surfaces/bezier_kernels.h"
 
 #include "surfaces/bezier_patch.h"
@@ -125,6 +126,19 @@ TEST(BezierKernelsTest, EveryTargetMatchesTheGeneralPathBitForBit) {
         ASSERT_TRUE(SameBits(slice[k].N, expected[p][k + 3].N) &&
                     SameBits(slice[k].P, expected[p][k + 3].P))
             << name << " patch " << p << " slice point " << k;
+      // Every batch size up to 33: with 8 lanes and two blocks per iteration, every mix of
+      // double blocks, a single block and a partial one (and the same with 4 or 2 lanes).
+      for (size_t count = 1; count <= 33; ++count) {
+        std::vector<SurfaceSample> part(count);
+        patches[p].Evaluate(std::span(uv).subspan(11, count), part);
+        for (size_t k = 0; k < count; ++k)
+          ASSERT_TRUE(SameBits(part[k].P, expected[p][k + 11].P) &&
+                      SameBits(part[k].dPdu, expected[p][k + 11].dPdu) &&
+                      SameBits(part[k].dPdv, expected[p][k + 11].dPdv) &&
+                      SameBits(part[k].N, expected[p][k + 11].N) &&
+                      part[k].normalDefined == expected[p][k + 11].normalDefined)
+              << name << " patch " << p << " batch of " << count << " point " << k;
+      }
     }
   }
   // The cone's apex edge was among the points (normalDefined false there, on every target).
