@@ -11,13 +11,15 @@
 #define HWY_TARGET_INCLUDE "shading/phong_batch.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
-#include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
 #include "shading/phong_batch.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
 
 HWY_BEFORE_NAMESPACE();
 namespace patchlight::detail {
@@ -39,12 +41,80 @@ HWY_INLINE V Dot(V ax, V ay, V az, V bx, V by, V bz) {
   return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz));
 }
 
-// x^n for x ≥ 0 and finite n ≥ 0, as exp(n·ln x) (error: phong_batch.h). Where x ≤ 0 (or NaN)
-// the result is 0, or 1 for n = 0 (std::pow(0, 0) = 1); ln of those lanes is computed and
-// discarded. Exp returns 0 below −104, so large n·|ln x| underflow to 0 as std::pow does.
+// patchlight's float power (error: phong_batch.h). Only multiplies, adds, subtractions,
+// comparisons, selections and integer operations on the bits, each rounding (or exact) the
+// same way on every target: no fused multiply-add (nor Highway's contrib Exp and Log, which
+// fuse their multiply-adds on AVX2 and AVX-512 only), so x^n is the same bits on every CPU.
+//
+// log2: x = 2^e·m with m in [√½, √2) (a subnormal x is first scaled by 2^24, exactly),
+// log2 m = (2/ln 2)·atanh t = (2/ln 2)·(t + t³/3 + t⁵/5 + t⁷/7 + t⁹/9) with t = (m−1)/(m+1),
+// |t| ≤ 0.1716 (the series' next term is 2e-9 of the sum); m−1 is exact (Sterbenz).
+// exp2: y = n·log2 x, clamped to [−250, 250] (beyond, the power is 0 or +∞ anyway), is
+// k + f with k = round(y) and |f| ≤ ½ exactly (k from adding and subtracting 1.5·2^23), and
+// 2^f = Σ_{i≤7} (f·ln 2)^i / i! (the remainder is 1e-8 of it). 2^k goes in through the
+// exponent bits in two exact factors 2^⌊k/2⌋·2^(k−⌊k/2⌋), each a normal float, so a result
+// below the normal range rounds once into the subnormals (to +0 below 2^-150), as std::pow's.
+namespace pow_constants {
+constexpr double kLn2 = std::numbers::ln2;
+// (2/ln 2)/(2i+1), i = 0..4.
+constexpr float kLog[5] = {float(2.0 / kLn2), float(2.0 / (3.0 * kLn2)), float(2.0 / (5.0 * kLn2)),
+                           float(2.0 / (7.0 * kLn2)), float(2.0 / (9.0 * kLn2))};
+// ln2^i / i!, i = 1..7.
+constexpr float kExp[7] = {float(kLn2),
+                           float(kLn2* kLn2 / 2.0),
+                           float(kLn2* kLn2* kLn2 / 6.0),
+                           float(kLn2* kLn2* kLn2* kLn2 / 24.0),
+                           float(kLn2* kLn2* kLn2* kLn2* kLn2 / 120.0),
+                           float(kLn2* kLn2* kLn2* kLn2* kLn2* kLn2 / 720.0),
+                           float(kLn2* kLn2* kLn2* kLn2* kLn2* kLn2* kLn2 / 5040.0)};
+constexpr std::int32_t kSqrtHalfBits = 0x3f3504f3;  // the float nearest √½, just below it
+constexpr float kRoundMagic = 12582912.0f;          // 1.5·2^23: y + it has k in its low bits
+constexpr std::int32_t kRoundMagicBits = 0x4b400000;
+}  // namespace pow_constants
+
+// log2 x for finite x > 0 (other lanes: some finite or NaN value, discarded by Pow).
+HWY_INLINE V Log2(D d, V x) {
+  namespace c = pow_constants;
+  const hn::RebindToSigned<D> di;
+  const M tiny = hn::Lt(x, hn::Set(d, std::numeric_limits<float>::min()));
+  x = hn::IfThenElse(tiny, hn::Mul(x, hn::Set(d, 16777216.0f)), x);  // ·2^24, exact
+  const auto bits = hn::BitCast(di, x);
+  const auto e = hn::ShiftRight<23>(hn::Sub(bits, hn::Set(di, c::kSqrtHalfBits)));
+  const V m = hn::BitCast(d, hn::Sub(bits, hn::ShiftLeft<23>(e)));
+  const V one = hn::Set(d, 1.0f);
+  const V t = hn::Div(hn::Sub(m, one), hn::Add(m, one));
+  const V t2 = hn::Mul(t, t);
+  V s = hn::Set(d, c::kLog[4]);
+  for (int i = 3; i >= 0; --i) s = hn::Add(hn::Set(d, c::kLog[i]), hn::Mul(t2, s));
+  const V ef = hn::Sub(hn::ConvertTo(d, e), hn::IfThenElseZero(tiny, hn::Set(d, 24.0f)));
+  return hn::Add(ef, hn::Mul(t, s));
+}
+
+// 2^y for finite y (+0 below −150, +∞ above 128).
+HWY_INLINE V Exp2(D d, V y) {
+  namespace c = pow_constants;
+  const hn::RebindToSigned<D> di;
+  y = hn::Min(hn::Max(y, hn::Set(d, -250.0f)), hn::Set(d, 250.0f));
+  const V shifted = hn::Add(y, hn::Set(d, c::kRoundMagic));  // rounds y to an integer
+  const V k = hn::Sub(shifted, hn::Set(d, c::kRoundMagic));
+  const V f = hn::Sub(y, k);
+  V p = hn::Set(d, c::kExp[6]);
+  for (int i = 5; i >= 0; --i) p = hn::Add(hn::Set(d, c::kExp[i]), hn::Mul(f, p));
+  p = hn::Add(hn::Set(d, 1.0f), hn::Mul(f, p));
+  const auto ki = hn::Sub(hn::BitCast(di, shifted), hn::Set(di, c::kRoundMagicBits));
+  const auto k1 = hn::ShiftRight<1>(ki);  // ⌊k/2⌋
+  const auto k2 = hn::Sub(ki, k1);
+  const auto bias = hn::Set(di, 127);
+  const V s1 = hn::BitCast(d, hn::ShiftLeft<23>(hn::Add(k1, bias)));
+  const V s2 = hn::BitCast(d, hn::ShiftLeft<23>(hn::Add(k2, bias)));
+  return hn::Mul(hn::Mul(p, s1), s2);
+}
+
+// x^n for x ≥ 0 and finite n ≥ 0, as 2^(n·log2 x). Where x ≤ 0 (or NaN) the result is 0, or 1
+// for n = 0 (std::pow(0, 0) = 1); log2 of those lanes is computed and discarded.
 HWY_INLINE V Pow(D d, V x, V n) {
   const V zero = hn::Zero(d);
-  const V y = hn::Exp(d, hn::Mul(n, hn::Log(d, x)));
+  const V y = Exp2(d, hn::Mul(n, Log2(d, x)));
   const V atZero = hn::IfThenElseZero(hn::Eq(n, zero), hn::Set(d, 1.0f));
   return hn::IfThenElse(hn::Lt(zero, x), y, atZero);
 }

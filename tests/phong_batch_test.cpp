@@ -2,7 +2,10 @@
 // instruction set this build has a kernel for and this CPU runs, each forced in turn.
 //
 // Bounds, from phong_batch.h:
-//  - the vector power: |pow − x^n| ≤ x^n·(5.4e-7·|n·ln x| + 1.2e-7), against x^n in double;
+//  - the vector power: |pow − x^n| ≤ x^n·(3.7e-7·|n·ln x| + 1.2e-7), against x^n in double,
+//    plus the one rounding of a result below float's normal range into the subnormals;
+//  - every target computes the same bits (the power included), so the batch does not depend
+//    on the CPU;
 //  - with no power to take (ks = 0 and no spot exponent) the batch repeats Shade's operations in
 //    Shade's order: equal bit for bit;
 //  - otherwise, per channel c, |batch − Shade| ≤ Σ_lights kShadeBatchPowError·f_max·Ii,c·
@@ -43,25 +46,35 @@ TEST(PhongBatchTest, PowerIsWithinItsBoundOnEveryTarget) {
                           std::nextafter(1.0f, 0.0f)};
   for (int i = 0; i <= 20000; ++i) x.push_back(float(i) / 20000.0f);
   for (float v = 1.0f; v > 1e-38f; v *= 0.93f) x.push_back(v);
-  const float exponents[] = {0.0f, 0.5f, 1.0f, 2.5f, 3.0f, 10.0f, 40.0f, 200.0f, 1000.0f, 1e5f};
+  for (float v = 1e-38f; v > 0.0f; v *= 0.5f) x.push_back(v);  // subnormal x
+  // n = 1.3 takes x below ~1e-29 to subnormal results; 200 and 1000 take x near 0.6 and 0.9.
+  const float exponents[] = {0.0f,  0.5f,  1.0f,   1.3f,    2.5f, 3.0f,
+                             10.0f, 40.0f, 200.0f, 1000.0f, 1e5f};
   std::vector<float> out(x.size());
   for (std::int64_t target : detail::PhongBatchTargets()) {
     const ForcedTarget forced(target);
     const std::string name = detail::PhongBatchTargetName(target);
     ASSERT_EQ(detail::PhongBatchActiveTarget(), target) << name;
+    int subnormalResults = 0;
     for (const float n : exponents) {
       detail::PowBatch(x.data(), x.size(), n, out.data());
       for (size_t k = 0; k < x.size(); ++k) {
         const double exact = std::pow(double(x[k]), double(n));
         const double y = x[k] > 0.0f ? std::abs(double(n) * std::log(double(x[k]))) : 0.0;
-        // 1e-40 absolute: results below float's normal range (1.2e-38) keep fewer bits.
-        const double bound = exact * (kPowRelativeErrorPerLog * y + kPowRelativeErrorExp) + 1e-40;
+        // A result below float's normal range (2^-126) rounds once into the subnormals, by at
+        // most half their step (2^-150) after the relative error: a whole step (2^-149,
+        // denorm_min) is allowed, for the double roundings of this bound itself.
+        const double bound = exact * (kPowRelativeErrorPerLog * y + kPowRelativeErrorExp) +
+                             double(std::numeric_limits<float>::denorm_min());
         ASSERT_LE(std::abs(out[k] - exact), bound)
             << name << ": " << x[k] << "^" << n << " gave " << out[k] << ", exactly " << exact;
         // The absolute bound the colour bound is built on.
         ASSERT_LE(std::abs(out[k] - std::pow(x[k], n)), kShadeBatchPowError) << name;
+        if (out[k] > 0.0f && out[k] < std::numeric_limits<float>::min()) ++subnormalResults;
       }
     }
+    // The rounding into the subnormals was exercised.
+    EXPECT_GT(subnormalResults, 100) << name;
   }
 }
 
@@ -208,6 +221,85 @@ TEST(PhongBatchTest, PowersItCannotTakeAreShadedByShade) {
   std::vector<Light> lights = TestLights(false);
   lights[3].exponent = std::numeric_limits<float>::quiet_NaN();
   CompareWithShade(*FindMaterialPreset("matte"), lights, true);
+}
+
+// The farm guarantee: a power and a whole batch come out the same bits whichever vector unit
+// shades them (each target is forced in turn and compared with the first, bit for bit).
+TEST(PhongBatchTest, EveryTargetGivesTheSameBits) {
+  const std::vector<std::int64_t> targets = detail::PhongBatchTargets();
+  // Every x86-64 build has at least SSE2-class and portable kernels; one target would compare
+  // nothing.
+  ASSERT_GE(targets.size(), 2u);
+
+  // The power alone, over x in [0, 1] down to subnormals, slightly above 1 (a rounded R·V) and
+  // beyond, with exponents whose results underflow, and n = 0.
+  std::vector<float> x = {0.0f,
+                          std::numeric_limits<float>::denorm_min(),
+                          1e-40f,
+                          1e-30f,
+                          std::nextafter(1.0f, 2.0f),
+                          1.5f,
+                          3.0f,
+                          1e10f};
+  for (int i = 0; i <= 4099; ++i) x.push_back(float(i) / 4099.0f);  // not a multiple of 16
+  for (float v = 1.0f; v > 1e-38f; v *= 0.9f) x.push_back(v);
+  const float exponents[] = {0.0f, 0.7f, 1.3f, 8.0f, 37.25f, 300.0f, 1000.0f, 5000.0f};
+  std::vector<std::vector<float>> powers;
+
+  // Batches with powers in them: Phong and Blinn highlights (ks > 0, several n) and a spot
+  // light with an exponent (TestLights(true)), over random points.
+  const std::vector<ShadingPoint> points = RandomPoints(1001, 11);
+  const size_t count = points.size();
+  const std::vector<float> rows = Rows(points);
+  const std::vector<PreparedLight> lights = Prepared(TestLights(true));
+  std::vector<Material> materials;
+  for (const char* preset : {"plastic", "metal", "paper"})
+    materials.push_back(*FindMaterialPreset(preset));
+  Material blinn = *FindMaterialPreset("plastic");
+  blinn.specular = SpecularModel::Blinn;
+  blinn.n = 37.25f;
+  materials.push_back(blinn);
+  Material sharp = *FindMaterialPreset("metal");
+  sharp.n = 1000.0f;
+  materials.push_back(sharp);
+  std::vector<std::vector<float>> colours;
+
+  for (size_t t = 0; t < targets.size(); ++t) {
+    const ForcedTarget forced(targets[t]);
+    const std::string name = detail::PhongBatchTargetName(targets[t]);
+    ASSERT_EQ(detail::PhongBatchActiveTarget(), targets[t]) << name;
+    std::vector<float> pow(x.size() * std::size(exponents));
+    for (size_t i = 0; i < std::size(exponents); ++i)
+      detail::PowBatch(x.data(), x.size(), exponents[i], pow.data() + i * x.size());
+    std::vector<float> rgb(3 * count * materials.size());
+    for (size_t i = 0; i < materials.size(); ++i)
+      ShadeBatch(rows.data(), count, count, materials[i], lights, {0.9f, 1.0f, 1.1f},
+                 rgb.data() + 3 * count * i, count);
+    if (t == 0) {
+      powers.push_back(pow);
+      colours.push_back(rgb);
+      continue;
+    }
+    const std::string first = detail::PhongBatchTargetName(targets[0]);
+    for (size_t k = 0; k < pow.size(); ++k)
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(pow[k]), std::bit_cast<std::uint32_t>(powers[0][k]))
+          << name << " vs " << first << ": " << x[k % x.size()] << "^" << exponents[k / x.size()]
+          << " gave " << pow[k] << " and " << powers[0][k];
+    for (size_t k = 0; k < rgb.size(); ++k)
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(rgb[k]), std::bit_cast<std::uint32_t>(colours[0][k]))
+          << name << " vs " << first << ": material " << k / (3 * count) << " channel "
+          << k / count % 3 << " point " << k % count << ": " << rgb[k] << " and " << colours[0][k];
+  }
+  // The powers mattered: the highlights and the spot's exponent moved the colours (against the
+  // same batches with ks = 0 and without the exponent, which take no power).
+  const std::vector<PreparedLight> plain = Prepared(TestLights(false));
+  Material dull = materials[0];
+  dull.ks = 0.0f;
+  std::vector<float> rgb(3 * count);
+  ShadeBatch(rows.data(), count, count, dull, plain, {0.9f, 1.0f, 1.1f}, rgb.data(), count);
+  int moved = 0;
+  for (size_t k = 0; k < rgb.size(); ++k) moved += rgb[k] != colours[0][k];
+  EXPECT_GT(moved, int(count / 2));
 }
 
 }  // namespace
