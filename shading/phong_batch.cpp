@@ -59,14 +59,15 @@ constexpr double kLn2 = std::numbers::ln2;
 // (2/ln 2)/(2i+1), i = 0..4.
 constexpr float kLog[5] = {float(2.0 / kLn2), float(2.0 / (3.0 * kLn2)), float(2.0 / (5.0 * kLn2)),
                            float(2.0 / (7.0 * kLn2)), float(2.0 / (9.0 * kLn2))};
-// ln2^i / i!, i = 1..7.
-constexpr float kExp[7] = {float(kLn2),
-                           float(kLn2* kLn2 / 2.0),
-                           float(kLn2* kLn2* kLn2 / 6.0),
-                           float(kLn2* kLn2* kLn2* kLn2 / 24.0),
-                           float(kLn2* kLn2* kLn2* kLn2* kLn2 / 120.0),
-                           float(kLn2* kLn2* kLn2* kLn2* kLn2* kLn2 / 720.0),
-                           float(kLn2* kLn2* kLn2* kLn2* kLn2* kLn2* kLn2 / 5040.0)};
+// 2^f's Taylor coefficients ln2^i / i!, i = 1..7 (evaluated in double, rounded once to float).
+constexpr float Exp2Coefficient(int i) {
+  double c = 1.0;
+  for (int j = 1; j <= i; ++j) c = c * kLn2 / j;
+  return float(c);
+}
+constexpr float kExp[7] = {Exp2Coefficient(1), Exp2Coefficient(2), Exp2Coefficient(3),
+                           Exp2Coefficient(4), Exp2Coefficient(5), Exp2Coefficient(6),
+                           Exp2Coefficient(7)};
 constexpr std::int32_t kSqrtHalfBits = 0x3f3504f3;  // the float nearest √½, just below it
 constexpr float kRoundMagic = 12582912.0f;          // 1.5·2^23: y + it has k in its low bits
 constexpr std::int32_t kRoundMagicBits = 0x4b400000;
