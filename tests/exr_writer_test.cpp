@@ -78,7 +78,9 @@ ImageMetadata TestMetadata() {
 }
 
 bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  // memcmp's pointers must not be null, even for 0 bytes: empty vectors (no AOVs) are equal.
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 // Writes `image` through WriteImage (the OpenEXR module) and through OpenImageIO's writer, and
