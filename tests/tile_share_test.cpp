@@ -107,9 +107,10 @@ void ExpectSharesEqualWhole(RenderMode mode, int shares) {
       0, std::memcmp(image.rgba.data(), whole.image.rgba.data(), image.rgba.size() * sizeof(float)))
       << RenderModeName(mode) << ", " << shares << " shares";
   ASSERT_EQ(image.aov.size(), whole.image.aov.size());
-  if (!image.aov.empty())  // memcmp's pointers must not be null, even for 0 bytes
+  if (!image.aov.empty()) {  // memcmp's pointers must not be null, even for 0 bytes
     EXPECT_EQ(
         0, std::memcmp(image.aov.data(), whole.image.aov.data(), image.aov.size() * sizeof(float)));
+  }
 }
 
 TEST(TileShare, SharesPastedEqualTheWholeRender) {
