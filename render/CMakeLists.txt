@@ -51,6 +51,12 @@ target_sources(render PRIVATE
   film_kernels.cpp
 )
 set_source_files_properties(film_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The rasterizer's coverage and jitter loops, one kernel per instruction set (Highway), the same
+# bits on each: no FMA contraction.
+target_sources(render PRIVATE
+  raster_kernels.cpp
+)
+set_source_files_properties(raster_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
   PRIVATE patchlight_warnings TBB::tbb hwy::hwy
