@@ -295,10 +295,23 @@ void JitterSamplesImpl(TileSamples& ts, uint32_t seed) {
   const DFull d;
   const DQuarter d4;
   const bool quarters = hn::Lanes(d) > hn::Lanes(d4);
+  // PixelHash of a row's pixels, a vector of pixels at a time: Mix(Mix(h ^ px) ^ py) with
+  // h = Mix(seed ^ 0x9e3779b9) (integer operations: exact in any order).
+  const hn::RebindToUnsigned<DFull> du;
+  const size_t lanes = hn::Lanes(du);
+  std::vector<uint32_t> rowHash((size_t(r.width) + lanes - 1) / lanes * lanes);
+  const auto m1 = hn::Set(du, 0x7feb352du), m2 = hn::Set(du, 0x846ca68bu);
+  const auto seedHash = hn::Set(du, Mix(seed ^ 0x9e3779b9u));
   size_t k = 0;
   for (int j = 0; j < r.height; ++j) {
+    const auto py = hn::Set(du, uint32_t(r.y0 + j));
+    for (size_t i = 0; i < rowHash.size(); i += lanes) {
+      const auto px = hn::Iota(du, uint32_t(r.x0) + uint32_t(i));
+      hn::StoreU(MixLanes(hn::Xor(MixLanes(hn::Xor(seedHash, px), m1, m2), py), m1, m2), du,
+                 rowHash.data() + i);
+    }
     for (int i = 0; i < r.width; ++i, k += size_t(spp)) {
-      const uint32_t ph = PixelHash(r.x0 + i, r.y0 + j, seed);
+      const uint32_t ph = rowHash[size_t(i)];
       float* const x = ts.x.data() + k;
       float* const y = ts.y.data() + k;
       int s = 0;
