@@ -1,12 +1,18 @@
 // Dicing and rasterization kernels: the teapot's 32 bicubic patches diced for a 1920x1080
 // view (micropolygons per second), and one 32×32-pixel, 16-spp tile rasterized from them
-// (samples per second). Timing lives here, never in ctest. Run: build/release/patchlight_bench
+// (samples per second), with the CPU's best kernels and with each Highway target forced
+// (BM_RasterizeTile/<target>: render/raster_kernels.h). Timing lives here, never in ctest.
+// Run: build/release/patchlight_bench
 #include "render/camera.h"
 #include "render/dicer.h"
+#include "render/raster_kernels.h"
 #include "render/rasterizer.h"
 #include "surfaces/builtin_models.h"
 
 #include <benchmark/benchmark.h>
+#include <hwy/targets.h>
+
+#include <cstdint>
 
 #include <string>
 #include <vector>
@@ -43,7 +49,16 @@ void BM_DiceTeapot(benchmark::State& state) {
 }
 BENCHMARK(BM_DiceTeapot)->Unit(benchmark::kMillisecond);
 
-void BM_RasterizeTile(benchmark::State& state) {
+// target 0: whatever the CPU's best is; otherwise that Highway target, forced.
+void BM_RasterizeTile(benchmark::State& state, std::int64_t target) {
+  if (target != 0) {
+    hwy::SetSupportedTargetsForTest(target);
+    if (detail::RasterKernelActiveTarget() != target) {
+      state.SkipWithError("target not selectable");
+      hwy::SetSupportedTargetsForTest(0);
+      return;
+    }
+  }
   std::string error;
   auto teapot = BuiltinModel("builtin:teapot", &error);
   const Camera camera = TeapotCamera();
@@ -58,9 +73,18 @@ void BM_RasterizeTile(benchmark::State& state) {
     for (uint32_t p = 0; p < diced.size(); ++p) RasterizePatch(diced[p], p, 1e-6f, samples);
     benchmark::DoNotOptimize(samples.depth.data());
   }
+  hwy::SetSupportedTargetsForTest(0);
   state.SetItemsProcessed(state.iterations() * int64_t(region.NumSamples()));
 }
-BENCHMARK(BM_RasterizeTile);
+BENCHMARK_CAPTURE(BM_RasterizeTile, best, std::int64_t{0});
+
+const bool kRasterTargetsRegistered = [] {
+  for (const std::int64_t target : detail::RasterKernelTargets()) {
+    const std::string name = std::string("BM_RasterizeTile/") + hwy::TargetName(target);
+    benchmark::RegisterBenchmark(name.c_str(), BM_RasterizeTile, target);
+  }
+  return true;
+}();
 
 }  // namespace
 }  // namespace patchlight
