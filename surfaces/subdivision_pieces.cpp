@@ -8,6 +8,8 @@
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/ptexIndices.h>
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -260,15 +262,50 @@ int SubdivisionPieces::NumGregoryPieces(int face) const {
                                         [&](int p) { return pieces_[p].gregory >= 0; }));
 }
 
-std::vector<glm::dvec2> SubdivisionPieces::CheckPoints(int face) const {
+std::vector<glm::dvec2> SubdivisionPieces::CheckPoints(int face, bool everyPiece) const {
   std::vector<glm::dvec2> uv;
   const Part& part = parts_[facePart_[face]];
+  // A regular piece's construction depends on its depth (the derivative scale) and boundary
+  // mask (the phantom points) only: one piece of each (kind, depth, mask) in the face.
+  std::array<bool, 2 * 16 * 16> seen{};
   for (int p : facePieces_[face]) {
+    const Piece& piece = pieces_[p];
+    const Far::PatchParam param = part.table->GetPatchParamTable()[p - part.pieceOffset];
+    if (!everyPiece && piece.gregory < 0) {
+      const std::size_t key =
+          (piece.bspline ? 256u : 0u) + 16u * (param.GetDepth() & 15) + (param.GetBoundary() & 15);
+      if (seen[key]) continue;
+      seen[key] = true;
+    }
     double u = 0.3, v = 0.6;  // off the piece's diagonals and midlines
-    part.table->GetPatchParamTable()[p - part.pieceOffset].Unnormalize(u, v);
+    param.Unnormalize(u, v);
     uv.emplace_back(u, v);
   }
   return uv;
+}
+
+// Both sides evaluate the same polynomial and Gregory pieces from the same refined points, so
+// a correct construction differs by rounding only (measured up to ~1e-13 of the size on the
+// car, derivatives of pieces 2^6 times smaller than the face included); a piece built
+// differently from Bfr's misses by far more than the bound.
+bool SubdivisionPieces::AgreesWithBfr(int face, const OpenSubdiv::Bfr::Surface<double>& surface,
+                                      const double* points, double lengthScale,
+                                      bool everyPiece) const {
+  const std::vector<glm::dvec2> uv = CheckPoints(face, everyPiece);
+  std::vector<SurfaceSample> s(uv.size());
+  Evaluate(face, uv, glm::dvec2(0.0), 1.0, lengthScale, s, {});
+  const OpenSubdiv::Bfr::Surface<double>::PointDescriptor desc(3);
+  const double tolerance = 1e-9 * lengthScale;
+  for (std::size_t k = 0; k < uv.size(); ++k) {
+    const double at[2] = {uv[k].x, uv[k].y};
+    double P[3], Du[3], Dv[3];
+    surface.Evaluate(at, points, desc, P, Du, Dv);
+    if (!(glm::length(s[k].P - glm::dvec3(P[0], P[1], P[2])) <= tolerance &&
+          glm::length(s[k].dPdu - glm::dvec3(Du[0], Du[1], Du[2])) <= tolerance &&
+          glm::length(s[k].dPdv - glm::dvec3(Dv[0], Dv[1], Dv[2])) <= tolerance))
+      return false;
+  }
+  return true;
 }
 
 void SubdivisionPieces::EvaluateGregory(const Part& part,

@@ -22,8 +22,8 @@
 //  - The faces are refined in batches (kFacesPerBatch), each by its own refiner, so the
 //    transient refinement of a large cage stays small; each batch keeps its patch table.
 //  - Agreement with Bfr is the caller's to check: SubdivisionSurface compares every covered
-//    face with its Bfr surface inside every piece when it is built and keeps Bfr for a face
-//    that disagrees (Drop).
+//    face with its Bfr surface when it is built (CheckPoints) and keeps Bfr for a face that
+//    disagrees (Drop).
 //  - Immutable after construction but for Drop; Evaluate is const and thread-safe.
 #pragma once
 
@@ -31,6 +31,7 @@
 #include "surfaces/subdivision_surface.h"
 #include "surfaces/surface.h"
 
+#include <opensubdiv/bfr/surface.h>
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTable.h>
 #include <opensubdiv/far/topologyRefiner.h>
@@ -68,9 +69,15 @@ class SubdivisionPieces {
   int NumBSplinePieces(int face) const;
   int NumGregoryPieces(int face) const;
 
-  /// Face coordinates inside every piece of a covered face (one point each, at (0.3, 0.6) of
-  /// the piece), where the caller compares the pieces with Bfr.
-  std::vector<glm::dvec2> CheckPoints(int face) const;
+  /// Face coordinates (each at (0.3, 0.6) of its piece) where the caller compares the pieces
+  /// of covered face `face` with Bfr: inside every piece if `everyPiece`, else inside every
+  /// Gregory piece and one regular piece of each distinct construction (Bézier or B-spline,
+  /// depth, boundary mask).
+  std::vector<glm::dvec2> CheckPoints(int face, bool everyPiece) const;
+  /// True when covered face `face` agrees with its Bfr surface (`points`: its patch points) at
+  /// CheckPoints(face, everyPiece): P, dP/du and dP/dv to 1e-9 of `lengthScale`.
+  bool AgreesWithBfr(int face, const OpenSubdiv::Bfr::Surface<double>& surface,
+                     const double* points, double lengthScale, bool everyPiece) const;
 
   /// Evaluates covered face `face` at the face coordinates (u,v) = origin + scale·st of each
   /// st (clamped into [0,1]², NaN to 0), derivatives with respect to st. Gregory pieces take

@@ -373,31 +373,6 @@ void NumberPatches(std::vector<FaceRecord>& faces, std::vector<SubdivisionPatchF
   }
 }
 
-// True when the Far pieces of face `f` agree with its Bfr surface at points inside every
-// piece (SubdivisionPieces::CheckPoints): P, dP/du and dP/dv to 1e-9 of the face's size. Both
-// sides evaluate the same polynomial and Gregory pieces from the same refined points, so a
-// correct conversion differs by rounding only (measured up to ~1e-13 of the size on the car,
-// derivatives of pieces 2^6 times smaller than the face included); a piece that were built
-// differently from Bfr's misses by far more than the bound.
-bool PiecesAgreeWithBfr(const SubdivisionPieces& pieces, int f, const FaceRecord& rec,
-                        const double* points) {
-  const std::vector<glm::dvec2> uv = pieces.CheckPoints(f);
-  std::vector<SurfaceSample> s(uv.size());
-  pieces.Evaluate(f, uv, glm::dvec2(0.0), 1.0, rec.lengthScale, s, {});
-  const BfrSurface::PointDescriptor desc(3);
-  const double tolerance = 1e-9 * rec.lengthScale;
-  for (std::size_t k = 0; k < uv.size(); ++k) {
-    const double at[2] = {uv[k].x, uv[k].y};
-    double P[3], Du[3], Dv[3];
-    rec.surface.Evaluate(at, points, desc, P, Du, Dv);
-    if (!(glm::length(s[k].P - glm::dvec3(P[0], P[1], P[2])) <= tolerance &&
-          glm::length(s[k].dPdu - glm::dvec3(Du[0], Du[1], Du[2])) <= tolerance &&
-          glm::length(s[k].dPdv - glm::dvec3(Dv[0], Dv[1], Dv[2])) <= tolerance))
-      return false;
-  }
-  return true;
-}
-
 // Faces evaluated as Bézier patches or through their pieces no longer need their Bfr surface
 // (its patch tree) or its patch points once checked: both are released (on the car ~25 MB, as
 // much as the pieces themselves take), the other faces' points are packed together.
@@ -553,14 +528,18 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   NumberPatches(impl->faces, impl->patchFaces);
   CountTopology(refiner->GetLevel(0), cage, static_cast<int>(impl->patchFaces.size()), impl->info);
   // The other Catmull-Clark quads through Far's pieces of Bfr's patch trees, wherever they
-  // agree with Bfr.
+  // agree with Bfr: at one piece of each construction (subdivision_pieces.h), or at every
+  // piece under Chaikin's rule, where Bfr's refinement can differ from Far's (the pinned
+  // KnownBfrChaikinMismatchIsPinned).
   if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
     impl->pieces = std::make_unique<SubdivisionPieces>(
         [&] { return CreateRefiner(cage, options.scheme); }, options, cage.positions);
     for (int f = 0; f < cage.NumFaces(); ++f) {
       FaceRecord& rec = impl->faces[f];
       if (rec.numPatches == 0 || !rec.bezier.empty() || !impl->pieces->Covers(f)) continue;
-      if (PiecesAgreeWithBfr(*impl->pieces, f, rec, impl->patchPoints.data() + rec.pointOffset)) {
+      if (impl->pieces->AgreesWithBfr(f, rec.surface, impl->patchPoints.data() + rec.pointOffset,
+                                      rec.lengthScale,
+                                      cage.creaseMethod == CreaseMethod::Chaikin)) {
         rec.pieces = true;
         ++impl->info.pieceFaces;
         impl->info.bezierPieces += impl->pieces->NumBezierPieces(f);
