@@ -105,7 +105,8 @@ glm::dvec2 ClampUnit(glm::dvec2 st) {
 
 SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
                                      const SubdivisionOptions& options,
-                                     std::span<const glm::dvec3> positions) {
+                                     std::span<const glm::dvec3> positions,
+                                     const std::function<bool(int)>& wanted) {
   // Base faces by ptex face: a quad has one ptex face; an N-gon's sub-faces stay Bfr's.
   std::vector<int> quads;
   {
@@ -118,7 +119,7 @@ SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
     facePieces_.assign(numFaces, {});
     faceBezierPieces_.assign(numFaces, 0);
     for (int f = 0; f < numFaces; ++f) {
-      if (base.GetFaceVertices(f).size() != 4 || base.IsFaceHole(f)) continue;
+      if (base.GetFaceVertices(f).size() != 4 || base.IsFaceHole(f) || !wanted(f)) continue;
       facePtex_[f] = ptex.GetFaceId(f);
       quads.push_back(f);
     }
@@ -191,7 +192,7 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
   const int partIndex = static_cast<int>(parts_.size());
   std::vector<double> area(facePtex_.size(), 0.0);  // of each face's pieces (4^−depth each)
   pieces_.resize(pieces_.size() + table.GetNumPatchesTotal());
-  bool anyBSpline = false;
+  std::vector<bool> deepPoint;  // refined points a deep regular piece reads
   for (int a = 0, index = part.pieceOffset; a < table.GetNumPatchArrays(); ++a) {
     const Far::PatchDescriptor::Type type = table.GetPatchArrayDescriptor(a).GetType();
     for (int p = 0; p < table.GetNumPatches(a); ++p, ++index) {
@@ -207,7 +208,9 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
           param.GetDepth() > kMaxBezierDepth) {
         piece.bspline = true;
         piece.boundary = static_cast<std::uint8_t>(param.GetBoundary());
-        anyBSpline = true;
+        deepPoint.resize(numRefined, false);
+        for (int k = 0; k < 16; ++k)
+          if (cvs[k] >= 0) deepPoint[cvs[k]] = true;
       } else if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16) {
         std::array<glm::dvec3, 16> g;
         for (int k = 0; k < 16; ++k)
@@ -227,10 +230,16 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
   // (areas are sums of powers of 4 below 2^53: exact).
   for (int f : faces)
     if (area[f] != 1.0) unsupported[f] = true;
-  // The deep regular pieces read the refined points (not the local points) directly.
-  if (anyBSpline) {
-    part.refinedPoints.resize(numRefined);
-    for (int v = 0; v < numRefined; ++v) part.refinedPoints[v] = points[v].Vec();
+  // The deep regular pieces read refined points (not local points): only those are kept,
+  // packed, with each refined point's index among them.
+  if (!deepPoint.empty()) {
+    part.deepIndex.assign(numRefined, -1);
+    for (int v = 0; v < numRefined; ++v) {
+      if (!deepPoint[v]) continue;
+      part.deepIndex[v] = static_cast<int>(part.deepPoints.size());
+      part.deepPoints.push_back(points[v].Vec());
+    }
+    part.deepPoints.shrink_to_fit();
   }
   parts_.push_back(std::move(part));
 }
@@ -349,7 +358,8 @@ void SubdivisionPieces::EvaluateBSpline(const Part& part,
                                         SecondDerivatives* second) const {
   const Far::ConstIndexArray cvs = part.table->GetPatchVertices(handle);
   std::array<glm::dvec3, 16> g;
-  for (int k = 0; k < 16; ++k) g[k] = cvs[k] >= 0 ? part.refinedPoints[cvs[k]] : glm::dvec3(0.0);
+  for (int k = 0; k < 16; ++k)
+    g[k] = cvs[k] >= 0 ? part.deepPoints[part.deepIndex[cvs[k]]] : glm::dvec3(0.0);
   ExtrapolatePhantomPoints(g, boundary);
   const Far::PatchParam param = part.table->GetPatchParam(handle);
   double s = uv.x, t = uv.y;
@@ -490,7 +500,8 @@ std::size_t SubdivisionPieces::MemoryBytes() const {
   std::size_t bytes =
       pieces_.capacity() * sizeof(Piece) + gregoryPoints_.capacity() * sizeof(glm::dvec3);
   for (const Part& part : parts_)
-    bytes += part.refinedPoints.capacity() * sizeof(glm::dvec3) +
+    bytes += part.deepPoints.capacity() * sizeof(glm::dvec3) +
+             part.deepIndex.capacity() * sizeof(int) +
              part.table->GetPatchControlVerticesTable().capacity() * sizeof(int) +
              part.table->GetPatchParamTable().capacity() * sizeof(Far::PatchParam);
   for (const BezierPatch& b : bezier_)

@@ -52,10 +52,11 @@ class SubdivisionPieces {
  public:
   /// A new unrefined Catmull-Clark refiner of the cage.
   using RefinerFactory = std::function<std::unique_ptr<OpenSubdiv::Far::TopologyRefiner>()>;
-  /// Builds the pieces of every quad face of the cage with `positions`: faces in batches, each
-  /// batch refined adaptively (to the options' approximation levels) by its own refiner.
+  /// Builds the pieces of every quad face f of the cage with `positions` for which wanted(f):
+  /// faces in batches, each batch refined adaptively (to the options' approximation levels) by
+  /// its own refiner.
   SubdivisionPieces(const RefinerFactory& makeRefiner, const SubdivisionOptions& options,
-                    std::span<const glm::dvec3> positions);
+                    std::span<const glm::dvec3> positions, const std::function<bool(int)>& wanted);
   ~SubdivisionPieces();
 
   /// True when base face `face` is evaluated here: a quad whose pieces are all regular or
@@ -97,12 +98,13 @@ class SubdivisionPieces {
     std::uint8_t boundary = 0;  // its boundary mask (Far::PatchParam::GetBoundary)
     std::uint16_t rank = 0;     // a Bézier piece's number among its face's Bézier pieces
   };
-  // One batch's patch table, its map and (for the deep pieces) its refined points.
+  // One batch's patch table, its map and the refined points its deep pieces read.
   struct Part {
     std::unique_ptr<OpenSubdiv::Far::PatchTable> table;
     std::unique_ptr<OpenSubdiv::Far::PatchMap> map;
-    std::vector<glm::dvec3> refinedPoints;
-    int pieceOffset = 0;  // pieces_ index of the table's patch 0
+    std::vector<glm::dvec3> deepPoints;  // the refined points of deep pieces, packed
+    std::vector<int> deepIndex;          // refined point → its deepPoints index (or −1)
+    int pieceOffset = 0;                 // pieces_ index of the table's patch 0
   };
   void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, std::span<const int> faces,
                  const SubdivisionOptions& options, std::span<const glm::dvec3> positions,

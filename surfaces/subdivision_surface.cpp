@@ -305,14 +305,19 @@ std::optional<BezierPatch> RegularFaceAsBezier(const BfrSurface& surface, const 
 // Bfr surfaces, built once per face so evaluation never touches the factory or its cache
 // (the default cache is not thread-safe); each face's patch points are appended to
 // `patchPoints`. The factory is dropped at the end; a Bfr::Surface keeps what it needs
-// (irregular patch trees are shared by reference count). Counts the irregular faces.
+// (irregular patch trees are shared by reference count). Counts the irregular faces. A face
+// that `pieces` cover is checked against its Bfr surface (at every piece if `everyPiece`)
+// and, if they agree, keeps neither the surface nor its points: those surfaces come from a
+// factory without a cache, so their patch trees never pile up next to the pieces.
 void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
-                       const SubdivisionOptions& options, std::vector<FaceRecord>& faces,
+                       const SubdivisionOptions& options, SubdivisionPieces* pieces,
+                       bool everyPiece, std::vector<FaceRecord>& faces,
                        std::vector<double>& patchPoints, SubdivisionInfo& info) {
   Bfr::RefinerSurfaceFactory<>::Options factoryOptions;
   factoryOptions.SetApproxLevelSmooth(options.approxLevelSmooth);
   factoryOptions.SetApproxLevelSharp(options.approxLevelSharp);
   Bfr::RefinerSurfaceFactory<> factory(refiner, factoryOptions);
+  Bfr::RefinerSurfaceFactory<> uncached(refiner, factoryOptions.EnableCaching(false));
 
   std::vector<double> meshPoints;
   meshPoints.reserve(3 * cage.positions.size());
@@ -321,7 +326,9 @@ void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
   faces.resize(cage.NumFaces());
   for (int f = 0; f < cage.NumFaces(); ++f) {
     FaceRecord& rec = faces[f];
-    if (!factory.InitVertexSurface(f, &rec.surface)) continue;  // a hole, or no limit surface
+    const bool covered = pieces != nullptr && pieces->Covers(f);
+    if (!(covered ? uncached : factory).InitVertexSurface(f, &rec.surface))
+      continue;  // a hole, or no limit surface
     const int numPoints = rec.surface.GetNumPatchPoints();
     rec.pointOffset = patchPoints.size();
     patchPoints.resize(rec.pointOffset + 3 * static_cast<std::size_t>(numPoints));
@@ -342,6 +349,20 @@ void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
       if (std::optional<BezierPatch> b = RegularFaceAsBezier(rec.surface, points, rec.lengthScale))
         rec.bezier.push_back(std::move(*b));
     }
+    if (!covered) continue;
+    if (!pieces->AgreesWithBfr(f, rec.surface, points, rec.lengthScale, everyPiece)) {
+      pieces->Drop(f);
+      ++info.piecesRejected;
+      continue;
+    }
+    rec.pieces = true;
+    ++info.pieceFaces;
+    info.bezierPieces += pieces->NumBezierPieces(f);
+    info.bsplinePieces += pieces->NumBSplinePieces(f);
+    info.gregoryPieces += pieces->NumGregoryPieces(f);
+    rec.surface.Clear();
+    patchPoints.resize(rec.pointOffset);  // its points were the last ones appended
+    rec.pointOffset = 0;
   }
 }
 
@@ -523,35 +544,23 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   impl->cage = cage;
   impl->domain =
       options.scheme == SubdivisionScheme::Loop ? PatchDomain::Triangle : PatchDomain::Quad;
+  // The other Catmull-Clark quads (not regular interior faces) through Far's pieces of Bfr's
+  // patch trees, wherever they agree with Bfr: at one piece of each construction
+  // (subdivision_pieces.h), or at every piece under Chaikin's rule, where Bfr's refinement
+  // can differ from Far's (the pinned KnownBfrChaikinMismatchIsPinned).
+  if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
+    const Far::TopologyLevel& base = refiner->GetLevel(0);
+    impl->pieces = std::make_unique<SubdivisionPieces>(
+        [&] { return CreateRefiner(cage, options.scheme); }, options, cage.positions,
+        [&](int f) { return !(options.regularFacesAsBezier && RegularInteriorFace(base, f)); });
+  }
   // The refiner serves only these steps: the Bfr surfaces keep what they need of it.
-  BuildFaceSurfaces(*refiner, cage, options, impl->faces, impl->patchPoints, impl->info);
+  BuildFaceSurfaces(*refiner, cage, options, impl->pieces.get(),
+                    cage.creaseMethod == CreaseMethod::Chaikin, impl->faces, impl->patchPoints,
+                    impl->info);
+  if (impl->info.pieceFaces == 0) impl->pieces.reset();
   NumberPatches(impl->faces, impl->patchFaces);
   CountTopology(refiner->GetLevel(0), cage, static_cast<int>(impl->patchFaces.size()), impl->info);
-  // The other Catmull-Clark quads through Far's pieces of Bfr's patch trees, wherever they
-  // agree with Bfr: at one piece of each construction (subdivision_pieces.h), or at every
-  // piece under Chaikin's rule, where Bfr's refinement can differ from Far's (the pinned
-  // KnownBfrChaikinMismatchIsPinned).
-  if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
-    impl->pieces = std::make_unique<SubdivisionPieces>(
-        [&] { return CreateRefiner(cage, options.scheme); }, options, cage.positions);
-    for (int f = 0; f < cage.NumFaces(); ++f) {
-      FaceRecord& rec = impl->faces[f];
-      if (rec.numPatches == 0 || !rec.bezier.empty() || !impl->pieces->Covers(f)) continue;
-      if (impl->pieces->AgreesWithBfr(f, rec.surface, impl->patchPoints.data() + rec.pointOffset,
-                                      rec.lengthScale,
-                                      cage.creaseMethod == CreaseMethod::Chaikin)) {
-        rec.pieces = true;
-        ++impl->info.pieceFaces;
-        impl->info.bezierPieces += impl->pieces->NumBezierPieces(f);
-        impl->info.bsplinePieces += impl->pieces->NumBSplinePieces(f);
-        impl->info.gregoryPieces += impl->pieces->NumGregoryPieces(f);
-      } else {
-        impl->pieces->Drop(f);
-        ++impl->info.piecesRejected;
-      }
-    }
-    if (impl->info.pieceFaces == 0) impl->pieces.reset();
-  }
   ReleaseBfrOfFastFaces(impl->faces, impl->patchPoints);
   for (const FaceRecord& rec : impl->faces) {
     impl->info.bezierFaces += rec.bezier.empty() ? 0 : 1;
