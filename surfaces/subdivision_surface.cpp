@@ -307,8 +307,10 @@ std::optional<BezierPatch> RegularFaceAsBezier(const BfrSurface& surface, const 
 // `patchPoints`. The factory is dropped at the end; a Bfr::Surface keeps what it needs
 // (irregular patch trees are shared by reference count). Counts the irregular faces. A face
 // that `pieces` cover is checked against its Bfr surface (at every piece if `everyPiece`)
-// and, if they agree, keeps neither the surface nor its points: those surfaces come from a
-// factory without a cache, so their patch trees never pile up next to the pieces.
+// and, if they agree, keeps neither the surface nor its points. Those surfaces come from a
+// factory replaced every 256 such faces, so its cache of patch trees stays small next to the
+// pieces (on the car: 9 MB less peak memory than one cache, and the same CPU time; without a
+// cache the trees of similar faces are rebuilt, +35 ms).
 void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
                        const SubdivisionOptions& options, SubdivisionPieces* pieces,
                        bool everyPiece, std::vector<FaceRecord>& faces,
@@ -317,7 +319,8 @@ void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
   factoryOptions.SetApproxLevelSmooth(options.approxLevelSmooth);
   factoryOptions.SetApproxLevelSharp(options.approxLevelSharp);
   Bfr::RefinerSurfaceFactory<> factory(refiner, factoryOptions);
-  Bfr::RefinerSurfaceFactory<> uncached(refiner, factoryOptions.EnableCaching(false));
+  std::optional<Bfr::RefinerSurfaceFactory<>> piecesFactory;
+  int numCovered = 0;
 
   std::vector<double> meshPoints;
   meshPoints.reserve(3 * cage.positions.size());
@@ -327,7 +330,8 @@ void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
   for (int f = 0; f < cage.NumFaces(); ++f) {
     FaceRecord& rec = faces[f];
     const bool covered = pieces != nullptr && pieces->Covers(f);
-    if (!(covered ? uncached : factory).InitVertexSurface(f, &rec.surface))
+    if (covered && numCovered++ % 256 == 0) piecesFactory.emplace(refiner, factoryOptions);
+    if (!(covered ? *piecesFactory : factory).InitVertexSurface(f, &rec.surface))
       continue;  // a hole, or no limit surface
     const int numPoints = rec.surface.GetNumPatchPoints();
     rec.pointOffset = patchPoints.size();
