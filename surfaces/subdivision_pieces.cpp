@@ -7,6 +7,7 @@
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/ptexIndices.h>
+#include <tbb/parallel_for.h>
 
 #include <glm/geometric.hpp>
 
@@ -125,21 +126,27 @@ SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
     }
   }
   // The faces in batches, each refined by its own refiner: a refiner of the whole car at
-  // level 6 would hold ~60 MB while the pieces are built; a batch's, a tenth of that.
-  std::vector<bool> unsupported(facePtex_.size(), false);
-  for (std::size_t first = 0; first < quads.size(); first += kFacesPerBatch) {
+  // level 6 would hold ~60 MB while the pieces are built; a batch's, a tenth of that. The
+  // batches are independent (each writes its own part and its own faces' entries), so they
+  // are built in parallel; the result does not depend on the order.
+  const int numParts = static_cast<int>((quads.size() + kFacesPerBatch - 1) / kFacesPerBatch);
+  parts_.resize(numParts);
+  std::vector<char> unsupported(facePtex_.size(), 0);  // not vector<bool>: written in parallel
+  tbb::parallel_for(0, numParts, [&](int index) {
+    const std::size_t first = std::size_t(index) * kFacesPerBatch;
     const std::size_t count = std::min<std::size_t>(kFacesPerBatch, quads.size() - first);
     const std::unique_ptr<Far::TopologyRefiner> refiner = makeRefiner();
-    BuildPart(*refiner, std::span(quads).subspan(first, count), options, positions, unsupported);
-  }
+    BuildPart(*refiner, index, std::span(quads).subspan(first, count), options, positions,
+              unsupported);
+  });
   for (int f = 0; f < static_cast<int>(facePtex_.size()); ++f)
     if (facePtex_[f] >= 0 && (unsupported[f] || facePieces_[f].empty())) Drop(f);
 }
 
-void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const int> faces,
-                                  const SubdivisionOptions& options,
+void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, int partIndex,
+                                  std::span<const int> faces, const SubdivisionOptions& options,
                                   std::span<const glm::dvec3> positions,
-                                  std::vector<bool>& unsupported) {
+                                  std::vector<char>& unsupported) {
   const Far::ConstIndexArray selected(faces.data(), static_cast<int>(faces.size()));
   // Bfr's PatchTreeBuilder: the sharp level is the isolation level, the smooth one (never
   // deeper) the secondary level; infinitely sharp patches, no single-crease patches.
@@ -163,10 +170,9 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
   patchOptions.shareEndCapPatchPoints = false;
   patchOptions.generateVaryingTables = false;
   patchOptions.generateVaryingLocalPoints = false;
-  Part part;
+  Part& part = parts_[partIndex];
   part.table.reset(Far::PatchTableFactory::Create(refiner, patchOptions, selected));
   part.map = std::make_unique<Far::PatchMap>(*part.table);
-  part.pieceOffset = static_cast<int>(pieces_.size());
   const Far::PatchTable& table = *part.table;
 
   // Every level's points, then the Gregory patches' local points (Far's tutorial layout).
@@ -189,11 +195,10 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
 
   std::vector<int> ptexFace(Far::PtexIndices(refiner).GetNumFaces(), -1);
   for (int f : faces) ptexFace[facePtex_[f]] = f;
-  const int partIndex = static_cast<int>(parts_.size());
   std::vector<double> area(facePtex_.size(), 0.0);  // of each face's pieces (4^−depth each)
-  pieces_.resize(pieces_.size() + table.GetNumPatchesTotal());
+  part.pieces.resize(table.GetNumPatchesTotal());
   std::vector<bool> deepPoint;  // refined points a deep regular piece reads
-  for (int a = 0, index = part.pieceOffset; a < table.GetNumPatchArrays(); ++a) {
+  for (int a = 0, index = 0; a < table.GetNumPatchArrays(); ++a) {
     const Far::PatchDescriptor::Type type = table.GetPatchArrayDescriptor(a).GetType();
     for (int p = 0; p < table.GetNumPatches(a); ++p, ++index) {
       const Far::PatchParam param = table.GetPatchParam(a, p);
@@ -203,7 +208,7 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
       facePieces_[f].push_back(index);
       area[f] += double(param.GetParamFraction()) * param.GetParamFraction();
       const Far::ConstIndexArray cvs = table.GetPatchVertices(a, p);
-      Piece& piece = pieces_[index];
+      Piece& piece = part.pieces[index];
       if (type == Far::PatchDescriptor::REGULAR && cvs.size() == 16 &&
           param.GetDepth() > kMaxBezierDepth) {
         piece.bspline = true;
@@ -215,21 +220,21 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
         std::array<glm::dvec3, 16> g;
         for (int k = 0; k < 16; ++k)
           g[k] = cvs[k] >= 0 ? points[cvs[k]].Vec() : glm::dvec3(0.0);  // phantom: replaced
-        piece.bezier = static_cast<int>(bezier_.size());
+        piece.bezier = static_cast<int>(part.bezier.size());
         piece.rank = static_cast<std::uint16_t>(faceBezierPieces_[f]++);
-        bezier_.emplace_back(3, 3, BSplinePieceAsBezier(g, param.GetBoundary()));
+        part.bezier.emplace_back(3, 3, BSplinePieceAsBezier(g, param.GetBoundary()));
       } else if (type == Far::PatchDescriptor::GREGORY_BASIS && cvs.size() == kGregoryPoints) {
-        piece.gregory = static_cast<int>(gregoryPoints_.size() / kGregoryPoints);
-        for (int k = 0; k < kGregoryPoints; ++k) gregoryPoints_.push_back(points[cvs[k]].Vec());
+        piece.gregory = static_cast<int>(part.gregoryPoints.size() / kGregoryPoints);
+        for (int k = 0; k < kGregoryPoints; ++k) part.gregoryPoints.push_back(points[cvs[k]].Vec());
       } else {
-        unsupported[f] = true;  // any other patch type: Bfr evaluates the face
+        unsupported[f] = 1;  // any other patch type: Bfr evaluates the face
       }
     }
   }
   // Evaluate finds every point of a covered face in one of its pieces: they must tile it
   // (areas are sums of powers of 4 below 2^53: exact).
   for (int f : faces)
-    if (area[f] != 1.0) unsupported[f] = true;
+    if (area[f] != 1.0) unsupported[f] = 1;
   // The deep regular pieces read refined points (not local points): only those are kept,
   // packed, with each refined point's index among them.
   if (!deepPoint.empty()) {
@@ -241,7 +246,10 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, std::span<const
     }
     part.deepPoints.shrink_to_fit();
   }
-  parts_.push_back(std::move(part));
+  // Grown piece by piece: the spare capacity would stay for the surface's lifetime.
+  part.bezier.shrink_to_fit();
+  part.gregoryPoints.shrink_to_fit();
+  for (int f : faces) facePieces_[f].shrink_to_fit();
 }
 
 SubdivisionPieces::~SubdivisionPieces() = default;
@@ -253,22 +261,25 @@ bool SubdivisionPieces::Covers(int face) const {
 void SubdivisionPieces::Drop(int face) {
   facePtex_[face] = -1;
   facePart_[face] = -1;
-  facePieces_[face].clear();
+  std::vector<int>().swap(facePieces_[face]);
 }
 
 int SubdivisionPieces::NumBezierPieces(int face) const {
-  return static_cast<int>(std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
-                                        [&](int p) { return pieces_[p].bezier >= 0; }));
+  return static_cast<int>(
+      std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
+                    [&](int p) { return parts_[facePart_[face]].pieces[p].bezier >= 0; }));
 }
 
 int SubdivisionPieces::NumBSplinePieces(int face) const {
-  return static_cast<int>(std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
-                                        [&](int p) { return pieces_[p].bspline; }));
+  return static_cast<int>(
+      std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
+                    [&](int p) { return parts_[facePart_[face]].pieces[p].bspline; }));
 }
 
 int SubdivisionPieces::NumGregoryPieces(int face) const {
-  return static_cast<int>(std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
-                                        [&](int p) { return pieces_[p].gregory >= 0; }));
+  return static_cast<int>(
+      std::count_if(facePieces_[face].begin(), facePieces_[face].end(),
+                    [&](int p) { return parts_[facePart_[face]].pieces[p].gregory >= 0; }));
 }
 
 std::vector<glm::dvec2> SubdivisionPieces::CheckPoints(int face, bool everyPiece) const {
@@ -278,8 +289,8 @@ std::vector<glm::dvec2> SubdivisionPieces::CheckPoints(int face, bool everyPiece
   // mask (the phantom points) only: one piece of each (kind, depth, mask) in the face.
   std::array<bool, 2 * 16 * 16> seen{};
   for (int p : facePieces_[face]) {
-    const Piece& piece = pieces_[p];
-    const Far::PatchParam param = part.table->GetPatchParamTable()[p - part.pieceOffset];
+    const Piece& piece = part.pieces[p];
+    const Far::PatchParam param = part.table->GetPatchParamTable()[p];
     if (!everyPiece && piece.gregory < 0) {
       const std::size_t key =
           (piece.bspline ? 256u : 0u) + 16u * (param.GetDepth() & 15) + (param.GetBoundary() & 15);
@@ -325,7 +336,7 @@ void SubdivisionPieces::EvaluateGregory(const Part& part,
   // Far's basis normalizes (u,v) into the piece and scales derivatives to the face's (u,v).
   double w[kGregoryPoints], wu[kGregoryPoints], wv[kGregoryPoints];
   double wuu[kGregoryPoints], wuv[kGregoryPoints], wvv[kGregoryPoints];
-  const glm::dvec3* cv = gregoryPoints_.data() + std::size_t(gregory) * kGregoryPoints;
+  const glm::dvec3* cv = part.gregoryPoints.data() + std::size_t(gregory) * kGregoryPoints;
   part.table->EvaluateBasis(handle, uv.x, uv.y, w, wu, wv);
   out.P = out.dPdu = out.dPdv = glm::dvec3(0.0);
   for (int k = 0; k < kGregoryPoints; ++k) {
@@ -420,7 +431,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     const glm::dvec2 uv = ClampUnit(origin + scale * s);
     const Far::PatchTable::PatchHandle* h = part.map->FindPatch(ptexFace, uv.x, uv.y);
     assert(h != nullptr);  // the pieces of a covered face tile it (checked when built)
-    const Piece& piece = pieces_[part.pieceOffset + h->patchIndex];
+    const Piece& piece = part.pieces[h->patchIndex];
     SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
     if (piece.bezier >= 0) {
       bezierPoint.push_back(static_cast<int>(k));
@@ -441,8 +452,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     const Far::PatchParam param = part.table->GetPatchParam(*bezierHandle[0]);
     const double d1 = scale / param.GetParamFraction();
     for (glm::dvec2& uv : local) param.Normalize(uv.x, uv.y);
-    bezier_[pieces_[part.pieceOffset + bezierHandle[0]->patchIndex].bezier].Evaluate(local, out,
-                                                                                     second);
+    part.bezier[part.pieces[bezierHandle[0]->patchIndex].bezier].Evaluate(local, out, second);
     if (d1 != 1.0) {
       for (SurfaceSample& o : out) o.dPdu *= d1, o.dPdv *= d1;
       for (SecondDerivatives& d2 : second)
@@ -464,7 +474,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     const std::size_t end = static_cast<std::size_t>(count[rank]);
     const Far::PatchTable::PatchHandle* h = bezierHandle[order[begin]];
     const Far::PatchParam param = part.table->GetPatchParam(*h);
-    const BezierPatch& bezier = bezier_[pieces_[part.pieceOffset + h->patchIndex].bezier];
+    const BezierPatch& bezier = part.bezier[part.pieces[h->patchIndex].bezier];
     // The piece's own (s,t): the face's (u,v) normalized into it, exactly (powers of two).
     const double d1 = scale / param.GetParamFraction();  // d/dst = scale·2^depth·d/dpiece
     const std::size_t n = end - begin;
@@ -497,16 +507,18 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
 }
 
 std::size_t SubdivisionPieces::MemoryBytes() const {
-  std::size_t bytes =
-      pieces_.capacity() * sizeof(Piece) + gregoryPoints_.capacity() * sizeof(glm::dvec3);
-  for (const Part& part : parts_)
-    bytes += part.deepPoints.capacity() * sizeof(glm::dvec3) +
+  std::size_t bytes = 0;
+  for (const Part& part : parts_) {
+    bytes += part.pieces.capacity() * sizeof(Piece) +
+             part.gregoryPoints.capacity() * sizeof(glm::dvec3) +
+             part.deepPoints.capacity() * sizeof(glm::dvec3) +
              part.deepIndex.capacity() * sizeof(int) +
              part.table->GetPatchControlVerticesTable().capacity() * sizeof(int) +
              part.table->GetPatchParamTable().capacity() * sizeof(Far::PatchParam);
-  for (const BezierPatch& b : bezier_)
-    bytes +=
-        sizeof(BezierPatch) + b.Points().capacity() * (sizeof(glm::dvec3) + sizeof(glm::dvec4));
+    for (const BezierPatch& b : part.bezier)
+      bytes +=
+          sizeof(BezierPatch) + b.Points().capacity() * (sizeof(glm::dvec3) + sizeof(glm::dvec4));
+  }
   for (const std::vector<int>& f : facePieces_) bytes += f.capacity() * sizeof(int);
   return bytes;
 }

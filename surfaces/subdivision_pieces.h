@@ -20,7 +20,8 @@
 //  - A point is found in its piece by Far's PatchMap (a quadtree per face); the points of one
 //    Evaluate call that fall in Bézier pieces are grouped by piece, one kernel batch each.
 //  - The faces are refined in batches (kFacesPerBatch), each by its own refiner, so the
-//    transient refinement of a large cage stays small; each batch keeps its patch table.
+//    transient refinement of a large cage stays small; each batch keeps its patch table and
+//    its pieces. The batches are built in parallel (TBB).
 //  - Agreement with Bfr is the caller's to check: SubdivisionSurface compares every covered
 //    face with its Bfr surface when it is built (CheckPoints) and keeps Bfr for a face that
 //    disagrees (Drop).
@@ -92,23 +93,26 @@ class SubdivisionPieces {
 
  private:
   struct Piece {
-    int bezier = -1;            // index into bezier_, or −1
-    int gregory = -1;           // index of its 20 points in gregoryPoints_ (÷ 20), or −1
+    int bezier = -1;            // index into its part's bezier, or −1
+    int gregory = -1;           // its 20 points' index in its part's gregoryPoints (÷ 20), or −1
     bool bspline = false;       // a deep regular piece, evaluated from its part's points
     std::uint8_t boundary = 0;  // its boundary mask (Far::PatchParam::GetBoundary)
     std::uint16_t rank = 0;     // a Bézier piece's number among its face's Bézier pieces
   };
-  // One batch's patch table, its map and the refined points its deep pieces read.
+  // One batch's patch table, its map, its pieces (by patch table index) and their points.
   struct Part {
     std::unique_ptr<OpenSubdiv::Far::PatchTable> table;
     std::unique_ptr<OpenSubdiv::Far::PatchMap> map;
-    std::vector<glm::dvec3> deepPoints;  // the refined points of deep pieces, packed
-    std::vector<int> deepIndex;          // refined point → its deepPoints index (or −1)
-    int pieceOffset = 0;                 // pieces_ index of the table's patch 0
+    std::vector<Piece> pieces;
+    std::vector<BezierPatch> bezier;
+    std::vector<glm::dvec3> gregoryPoints;  // 20 per Gregory piece
+    std::vector<glm::dvec3> deepPoints;     // the refined points of deep pieces, packed
+    std::vector<int> deepIndex;             // refined point → its deepPoints index (or −1)
   };
-  void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, std::span<const int> faces,
-                 const SubdivisionOptions& options, std::span<const glm::dvec3> positions,
-                 std::vector<bool>& unsupported);
+  // Builds parts_[partIndex] from the faces, which no other part has.
+  void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, int partIndex,
+                 std::span<const int> faces, const SubdivisionOptions& options,
+                 std::span<const glm::dvec3> positions, std::vector<char>& unsupported);
   void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
@@ -119,11 +123,8 @@ class SubdivisionPieces {
   std::vector<Part> parts_;
   std::vector<int> facePtex_;                 // base face → its ptex face, −1 if not covered
   std::vector<int> facePart_;                 // base face → its part, −1 if not covered
-  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (pieces_ indices)
+  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (its part's indices)
   std::vector<int> faceBezierPieces_;         // base face → how many of them are Bézier
-  std::vector<Piece> pieces_;                 // by part, then patch table index
-  std::vector<BezierPatch> bezier_;
-  std::vector<glm::dvec3> gregoryPoints_;  // 20 per Gregory piece
 };
 
 }  // namespace patchlight
