@@ -7,7 +7,6 @@
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/ptexIndices.h>
-#include <tbb/parallel_for.h>
 
 #include <glm/geometric.hpp>
 
@@ -127,18 +126,20 @@ SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
   }
   // The faces in batches, each refined by its own refiner: a refiner of the whole car at
   // level 6 would hold ~60 MB while the pieces are built; a batch's, a tenth of that. The
-  // batches are independent (each writes its own part and its own faces' entries), so they
-  // are built in parallel; the result does not depend on the order.
+  // batches are independent (each writes its own part and its own faces' entries) but are
+  // built one after the other: in parallel (tbb::parallel_for) the car's peak memory grew by
+  // 7 MB (the worker threads' malloc arenas keep their batches' transient refiners) for no
+  // wall time measurable on a busy 2-core machine.
   const int numParts = static_cast<int>((quads.size() + kFacesPerBatch - 1) / kFacesPerBatch);
   parts_.resize(numParts);
-  std::vector<char> unsupported(facePtex_.size(), 0);  // not vector<bool>: written in parallel
-  tbb::parallel_for(0, numParts, [&](int index) {
+  std::vector<char> unsupported(facePtex_.size(), 0);
+  for (int index = 0; index < numParts; ++index) {
     const std::size_t first = std::size_t(index) * kFacesPerBatch;
     const std::size_t count = std::min<std::size_t>(kFacesPerBatch, quads.size() - first);
     const std::unique_ptr<Far::TopologyRefiner> refiner = makeRefiner();
     BuildPart(*refiner, index, std::span(quads).subspan(first, count), options, positions,
               unsupported);
-  });
+  }
   for (int f = 0; f < static_cast<int>(facePtex_.size()); ++f)
     if (facePtex_[f] >= 0 && (unsupported[f] || facePieces_[f].empty())) Drop(f);
 }

@@ -21,7 +21,7 @@
 //    Evaluate call that fall in Bézier pieces are grouped by piece, one kernel batch each.
 //  - The faces are refined in batches (kFacesPerBatch), each by its own refiner, so the
 //    transient refinement of a large cage stays small; each batch keeps its patch table and
-//    its pieces. The batches are built in parallel (TBB).
+//    its pieces (indices local to the part), independent of the other batches'.
 //  - Agreement with Bfr is the caller's to check: SubdivisionSurface compares every covered
 //    face with its Bfr surface when it is built (CheckPoints) and keeps Bfr for a face that
 //    disagrees (Drop).
