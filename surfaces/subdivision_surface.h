@@ -34,10 +34,11 @@
 //    adaptive PatchTable with Bfr's options (surfaces/subdivision_pieces.h): regular pieces
 //    as bicubic Bézier patches through the vector kernels (the deepest from their B-spline
 //    points), Gregory pieces through Far's basis. The Bfr surfaces of Bézier and pieces faces
-//    are released once those are checked. Every such face is compared with
-//    its Bfr surface inside every piece when built (1e-9 of its size for P and the first
-//    derivatives); a face that disagreed would stay with Bfr. N-gons, their sub-faces, Loop
-//    and bilinear faces are Bfr's.
+//    are released once those are checked. Every such face is compared with its Bfr surface
+//    when built, inside one piece of each construction (inside every piece under Chaikin's
+//    crease rule), to 1e-9 of its size for P and the first derivatives; a face that
+//    disagreed would stay with Bfr. N-gons, their sub-faces, Loop and bilinear faces are
+//    Bfr's.
 //  - Irregular faces are Bfr's approximation at the approximation levels of
 //    SubdivisionOptions (Bfr's defaults: smooth 2, sharp 6); regular faces are exact bicubic
 //    B-spline (Catmull-Clark) or quartic box-spline (Loop) patches.
