@@ -20,10 +20,11 @@
 //  - A point is found in its piece by Far's PatchMap (a quadtree per face); the points of one
 //    Evaluate call that fall in Bézier pieces are grouped by piece, one kernel batch each.
 //  - The faces are refined in batches (kFacesPerBatch), each by its own refiner, so the
-//    transient refinement of a large cage stays small; each batch keeps its patch table.
+//    transient refinement of a large cage stays small; each batch keeps its patch table and
+//    its pieces (indices local to the part), independent of the other batches'.
 //  - Agreement with Bfr is the caller's to check: SubdivisionSurface compares every covered
-//    face with its Bfr surface inside every piece when it is built and keeps Bfr for a face
-//    that disagrees (Drop).
+//    face with its Bfr surface when it is built (CheckPoints) and keeps Bfr for a face that
+//    disagrees (Drop).
 //  - Immutable after construction but for Drop; Evaluate is const and thread-safe.
 #pragma once
 
@@ -31,6 +32,7 @@
 #include "surfaces/subdivision_surface.h"
 #include "surfaces/surface.h"
 
+#include <opensubdiv/bfr/surface.h>
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTable.h>
 #include <opensubdiv/far/topologyRefiner.h>
@@ -51,10 +53,11 @@ class SubdivisionPieces {
  public:
   /// A new unrefined Catmull-Clark refiner of the cage.
   using RefinerFactory = std::function<std::unique_ptr<OpenSubdiv::Far::TopologyRefiner>()>;
-  /// Builds the pieces of every quad face of the cage with `positions`: faces in batches, each
-  /// batch refined adaptively (to the options' approximation levels) by its own refiner.
+  /// Builds the pieces of every quad face f of the cage with `positions` for which wanted(f):
+  /// faces in batches, each batch refined adaptively (to the options' approximation levels) by
+  /// its own refiner.
   SubdivisionPieces(const RefinerFactory& makeRefiner, const SubdivisionOptions& options,
-                    std::span<const glm::dvec3> positions);
+                    std::span<const glm::dvec3> positions, const std::function<bool(int)>& wanted);
   ~SubdivisionPieces();
 
   /// True when base face `face` is evaluated here: a quad whose pieces are all regular or
@@ -68,9 +71,15 @@ class SubdivisionPieces {
   int NumBSplinePieces(int face) const;
   int NumGregoryPieces(int face) const;
 
-  /// Face coordinates inside every piece of a covered face (one point each, at (0.3, 0.6) of
-  /// the piece), where the caller compares the pieces with Bfr.
-  std::vector<glm::dvec2> CheckPoints(int face) const;
+  /// Face coordinates (each at (0.3, 0.6) of its piece) where the caller compares the pieces
+  /// of covered face `face` with Bfr: inside every piece if `everyPiece`, else inside every
+  /// Gregory piece and one regular piece of each distinct construction (Bézier or B-spline,
+  /// depth, boundary mask).
+  std::vector<glm::dvec2> CheckPoints(int face, bool everyPiece) const;
+  /// True when covered face `face` agrees with its Bfr surface (`points`: its patch points) at
+  /// CheckPoints(face, everyPiece): P, dP/du and dP/dv to 1e-9 of `lengthScale`.
+  bool AgreesWithBfr(int face, const OpenSubdiv::Bfr::Surface<double>& surface,
+                     const double* points, double lengthScale, bool everyPiece) const;
 
   /// Evaluates covered face `face` at the face coordinates (u,v) = origin + scale·st of each
   /// st (clamped into [0,1]², NaN to 0), derivatives with respect to st. Gregory pieces take
@@ -84,22 +93,26 @@ class SubdivisionPieces {
 
  private:
   struct Piece {
-    int bezier = -1;            // index into bezier_, or −1
-    int gregory = -1;           // index of its 20 points in gregoryPoints_ (÷ 20), or −1
+    int bezier = -1;            // index into its part's bezier, or −1
+    int gregory = -1;           // its 20 points' index in its part's gregoryPoints (÷ 20), or −1
     bool bspline = false;       // a deep regular piece, evaluated from its part's points
     std::uint8_t boundary = 0;  // its boundary mask (Far::PatchParam::GetBoundary)
     std::uint16_t rank = 0;     // a Bézier piece's number among its face's Bézier pieces
   };
-  // One batch's patch table, its map and (for the deep pieces) its refined points.
+  // One batch's patch table, its map, its pieces (by patch table index) and their points.
   struct Part {
     std::unique_ptr<OpenSubdiv::Far::PatchTable> table;
     std::unique_ptr<OpenSubdiv::Far::PatchMap> map;
-    std::vector<glm::dvec3> refinedPoints;
-    int pieceOffset = 0;  // pieces_ index of the table's patch 0
+    std::vector<Piece> pieces;
+    std::vector<BezierPatch> bezier;
+    std::vector<glm::dvec3> gregoryPoints;  // 20 per Gregory piece
+    std::vector<glm::dvec3> deepPoints;     // the refined points of deep pieces, packed
+    std::vector<int> deepIndex;             // refined point → its deepPoints index (or −1)
   };
-  void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, std::span<const int> faces,
-                 const SubdivisionOptions& options, std::span<const glm::dvec3> positions,
-                 std::vector<bool>& unsupported);
+  // Builds parts_[partIndex] from the faces, which no other part has.
+  void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, int partIndex,
+                 std::span<const int> faces, const SubdivisionOptions& options,
+                 std::span<const glm::dvec3> positions, std::vector<char>& unsupported);
   void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
@@ -110,11 +123,8 @@ class SubdivisionPieces {
   std::vector<Part> parts_;
   std::vector<int> facePtex_;                 // base face → its ptex face, −1 if not covered
   std::vector<int> facePart_;                 // base face → its part, −1 if not covered
-  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (pieces_ indices)
+  std::vector<std::vector<int>> facePieces_;  // base face → its pieces (its part's indices)
   std::vector<int> faceBezierPieces_;         // base face → how many of them are Bézier
-  std::vector<Piece> pieces_;                 // by part, then patch table index
-  std::vector<BezierPatch> bezier_;
-  std::vector<glm::dvec3> gregoryPoints_;  // 20 per Gregory piece
 };
 
 }  // namespace patchlight

@@ -305,14 +305,22 @@ std::optional<BezierPatch> RegularFaceAsBezier(const BfrSurface& surface, const 
 // Bfr surfaces, built once per face so evaluation never touches the factory or its cache
 // (the default cache is not thread-safe); each face's patch points are appended to
 // `patchPoints`. The factory is dropped at the end; a Bfr::Surface keeps what it needs
-// (irregular patch trees are shared by reference count). Counts the irregular faces.
+// (irregular patch trees are shared by reference count). Counts the irregular faces. A face
+// that `pieces` cover is checked against its Bfr surface (at every piece if `everyPiece`)
+// and, if they agree, keeps neither the surface nor its points. Those surfaces come from a
+// factory replaced every 256 such faces, so its cache of patch trees stays small next to the
+// pieces (on the car: 9 MB less peak memory than one cache, and the same CPU time; without a
+// cache the trees of similar faces are rebuilt, +35 ms).
 void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
-                       const SubdivisionOptions& options, std::vector<FaceRecord>& faces,
+                       const SubdivisionOptions& options, SubdivisionPieces* pieces,
+                       bool everyPiece, std::vector<FaceRecord>& faces,
                        std::vector<double>& patchPoints, SubdivisionInfo& info) {
   Bfr::RefinerSurfaceFactory<>::Options factoryOptions;
   factoryOptions.SetApproxLevelSmooth(options.approxLevelSmooth);
   factoryOptions.SetApproxLevelSharp(options.approxLevelSharp);
   Bfr::RefinerSurfaceFactory<> factory(refiner, factoryOptions);
+  std::optional<Bfr::RefinerSurfaceFactory<>> piecesFactory;
+  int numCovered = 0;
 
   std::vector<double> meshPoints;
   meshPoints.reserve(3 * cage.positions.size());
@@ -321,7 +329,10 @@ void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
   faces.resize(cage.NumFaces());
   for (int f = 0; f < cage.NumFaces(); ++f) {
     FaceRecord& rec = faces[f];
-    if (!factory.InitVertexSurface(f, &rec.surface)) continue;  // a hole, or no limit surface
+    const bool covered = pieces != nullptr && pieces->Covers(f);
+    if (covered && numCovered++ % 256 == 0) piecesFactory.emplace(refiner, factoryOptions);
+    if (!(covered ? *piecesFactory : factory).InitVertexSurface(f, &rec.surface))
+      continue;  // a hole, or no limit surface
     const int numPoints = rec.surface.GetNumPatchPoints();
     rec.pointOffset = patchPoints.size();
     patchPoints.resize(rec.pointOffset + 3 * static_cast<std::size_t>(numPoints));
@@ -342,6 +353,20 @@ void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
       if (std::optional<BezierPatch> b = RegularFaceAsBezier(rec.surface, points, rec.lengthScale))
         rec.bezier.push_back(std::move(*b));
     }
+    if (!covered) continue;
+    if (!pieces->AgreesWithBfr(f, rec.surface, points, rec.lengthScale, everyPiece)) {
+      pieces->Drop(f);
+      ++info.piecesRejected;
+      continue;
+    }
+    rec.pieces = true;
+    ++info.pieceFaces;
+    info.bezierPieces += pieces->NumBezierPieces(f);
+    info.bsplinePieces += pieces->NumBSplinePieces(f);
+    info.gregoryPieces += pieces->NumGregoryPieces(f);
+    rec.surface.Clear();
+    patchPoints.resize(rec.pointOffset);  // its points were the last ones appended
+    rec.pointOffset = 0;
   }
 }
 
@@ -371,31 +396,6 @@ void NumberPatches(std::vector<FaceRecord>& faces, std::vector<SubdivisionPatchF
       rec.bezier.insert(rec.bezier.end(), {leftLow, rightLow, rightHigh, leftHigh});
     }
   }
-}
-
-// True when the Far pieces of face `f` agree with its Bfr surface at points inside every
-// piece (SubdivisionPieces::CheckPoints): P, dP/du and dP/dv to 1e-9 of the face's size. Both
-// sides evaluate the same polynomial and Gregory pieces from the same refined points, so a
-// correct conversion differs by rounding only (measured up to ~1e-13 of the size on the car,
-// derivatives of pieces 2^6 times smaller than the face included); a piece that were built
-// differently from Bfr's misses by far more than the bound.
-bool PiecesAgreeWithBfr(const SubdivisionPieces& pieces, int f, const FaceRecord& rec,
-                        const double* points) {
-  const std::vector<glm::dvec2> uv = pieces.CheckPoints(f);
-  std::vector<SurfaceSample> s(uv.size());
-  pieces.Evaluate(f, uv, glm::dvec2(0.0), 1.0, rec.lengthScale, s, {});
-  const BfrSurface::PointDescriptor desc(3);
-  const double tolerance = 1e-9 * rec.lengthScale;
-  for (std::size_t k = 0; k < uv.size(); ++k) {
-    const double at[2] = {uv[k].x, uv[k].y};
-    double P[3], Du[3], Dv[3];
-    rec.surface.Evaluate(at, points, desc, P, Du, Dv);
-    if (!(glm::length(s[k].P - glm::dvec3(P[0], P[1], P[2])) <= tolerance &&
-          glm::length(s[k].dPdu - glm::dvec3(Du[0], Du[1], Du[2])) <= tolerance &&
-          glm::length(s[k].dPdv - glm::dvec3(Dv[0], Dv[1], Dv[2])) <= tolerance))
-      return false;
-  }
-  return true;
 }
 
 // Faces evaluated as Bézier patches or through their pieces no longer need their Bfr surface
@@ -548,31 +548,23 @@ std::unique_ptr<SubdivisionSurface> SubdivisionSurface::Create(const ObjCage& ca
   impl->cage = cage;
   impl->domain =
       options.scheme == SubdivisionScheme::Loop ? PatchDomain::Triangle : PatchDomain::Quad;
+  // The other Catmull-Clark quads (not regular interior faces) through Far's pieces of Bfr's
+  // patch trees, wherever they agree with Bfr: at one piece of each construction
+  // (subdivision_pieces.h), or at every piece under Chaikin's rule, where Bfr's refinement
+  // can differ from Far's (the pinned KnownBfrChaikinMismatchIsPinned).
+  if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
+    const Far::TopologyLevel& base = refiner->GetLevel(0);
+    impl->pieces = std::make_unique<SubdivisionPieces>(
+        [&] { return CreateRefiner(cage, options.scheme); }, options, cage.positions,
+        [&](int f) { return !(options.regularFacesAsBezier && RegularInteriorFace(base, f)); });
+  }
   // The refiner serves only these steps: the Bfr surfaces keep what they need of it.
-  BuildFaceSurfaces(*refiner, cage, options, impl->faces, impl->patchPoints, impl->info);
+  BuildFaceSurfaces(*refiner, cage, options, impl->pieces.get(),
+                    cage.creaseMethod == CreaseMethod::Chaikin, impl->faces, impl->patchPoints,
+                    impl->info);
+  if (impl->info.pieceFaces == 0) impl->pieces.reset();
   NumberPatches(impl->faces, impl->patchFaces);
   CountTopology(refiner->GetLevel(0), cage, static_cast<int>(impl->patchFaces.size()), impl->info);
-  // The other Catmull-Clark quads through Far's pieces of Bfr's patch trees, wherever they
-  // agree with Bfr.
-  if (options.otherQuadsAsPieces && options.scheme == SubdivisionScheme::Catmark) {
-    impl->pieces = std::make_unique<SubdivisionPieces>(
-        [&] { return CreateRefiner(cage, options.scheme); }, options, cage.positions);
-    for (int f = 0; f < cage.NumFaces(); ++f) {
-      FaceRecord& rec = impl->faces[f];
-      if (rec.numPatches == 0 || !rec.bezier.empty() || !impl->pieces->Covers(f)) continue;
-      if (PiecesAgreeWithBfr(*impl->pieces, f, rec, impl->patchPoints.data() + rec.pointOffset)) {
-        rec.pieces = true;
-        ++impl->info.pieceFaces;
-        impl->info.bezierPieces += impl->pieces->NumBezierPieces(f);
-        impl->info.bsplinePieces += impl->pieces->NumBSplinePieces(f);
-        impl->info.gregoryPieces += impl->pieces->NumGregoryPieces(f);
-      } else {
-        impl->pieces->Drop(f);
-        ++impl->info.piecesRejected;
-      }
-    }
-    if (impl->info.pieceFaces == 0) impl->pieces.reset();
-  }
   ReleaseBfrOfFastFaces(impl->faces, impl->patchPoints);
   for (const FaceRecord& rec : impl->faces) {
     impl->info.bezierFaces += rec.bezier.empty() ? 0 : 1;
