@@ -328,8 +328,6 @@ void ShadePhongGroup(const TileSamples& samples, const PatchGroup& g, const Shad
     sc.uv.resize(g.samples.size());
     for (size_t i = 0; i < g.samples.size(); ++i)
       sc.uv[i] = glm::dvec2(samples.u[g.samples[i]], samples.v[g.samples[i]]);
-    sc.eval.resize(sc.uv.size());
-    g.object.surface->Evaluate(g.diced.patch, sc.uv, sc.eval);
   } else {
     GatherShadingPoints(samples, g.samples, perPixel, exact, sc);
     EvaluateShadingPoints(g, *setup.camera, exact, sc);
@@ -340,9 +338,9 @@ void ShadePhongGroup(const TileSamples& samples, const PatchGroup& g, const Shad
                          .backward = -setup.camera->Forward(),
                          .orthographic = setup.camera->Orthographic(),
                          .flipNormals = g.object.flipNormals};
-  if (everySample) {  // straight to the samples
-    LightSamples(sc.eval, frame, g.material, setup.lights, setup.scene->ambient, g.samples.data(),
-                 colour.data());
+  if (everySample) {  // evaluated as rows, straight to the samples
+    LightPatchSamples(*g.object.surface, g.diced.patch, sc.uv, frame, g.material, setup.lights,
+                      setup.scene->ambient, g.samples.data(), colour.data());
     return;
   }
   sc.lit.resize(sc.eval.size());

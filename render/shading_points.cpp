@@ -31,26 +31,15 @@ HWY_INLINE V Dot(V ax, V ay, V az, V bx, V by, V bz) {
   return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz));
 }
 
-void ToShadingPointsImpl(const SurfaceSample* eval, size_t n, const WorldFrame& f, float* out) {
+// The rows (surface.h's SampleRow: P.xyz, N.xyz in object space, 1 where normalDefined) padded
+// from n to whole vectors with a point at the origin facing +z, then the world-space step.
+void RowsToShadingPointsImpl(double* soa, size_t n, const WorldFrame& f, float* out) {
   const D d;
   const hn::Rebind<float, D> df;
   const size_t L = hn::Lanes(d);
-  constexpr size_t kStride = kShadingPointsMaxBatch + hn::MaxLanes(D());
-  // Rows: P.xyz, N.xyz (object space), 1 where normalDefined; padded to whole vectors with a
-  // point at the origin facing +z.
-  enum { kPx, kPy, kPz, kNx, kNy, kNz, kDefined, kRows };
-  HWY_ALIGN double soa[kRows * kStride];
+  constexpr size_t kStride = kShadingPointsStride;
+  enum { kPx = kSamplePx, kPy, kPz, kNx, kNy, kNz, kDefined, kRows };
   const size_t padded = (n + L - 1) / L * L;
-  for (size_t k = 0; k < n; ++k) {
-    const SurfaceSample& s = eval[k];
-    soa[kPx * kStride + k] = s.P.x;
-    soa[kPy * kStride + k] = s.P.y;
-    soa[kPz * kStride + k] = s.P.z;
-    soa[kNx * kStride + k] = s.N.x;
-    soa[kNy * kStride + k] = s.N.y;
-    soa[kNz * kStride + k] = s.N.z;
-    soa[kDefined * kStride + k] = s.normalDefined ? 1.0 : 0.0;
-  }
   for (size_t k = n; k < padded; ++k) {
     for (int c = 0; c < kRows; ++c) soa[c * kStride + k] = c == kNz || c == kDefined ? 1.0 : 0.0;
   }
@@ -60,7 +49,7 @@ void ToShadingPointsImpl(const SurfaceSample* eval, size_t n, const WorldFrame& 
   const V backX = hn::Set(d, f.backward.x), backY = hn::Set(d, f.backward.y),
           backZ = hn::Set(d, f.backward.z);
   for (size_t k = 0; k < padded; k += L) {
-    auto row = [&](int c) { return hn::Load(d, soa + c * kStride + k); };
+    auto row = [&](int c) { return hn::LoadU(d, soa + c * kStride + k); };
     const V x = row(kPx), y = row(kPy), z = row(kPz);
     // P = M·(x, y, z, 1).
     V p[3];
@@ -107,6 +96,12 @@ void ToShadingPointsImpl(const SurfaceSample* eval, size_t n, const WorldFrame& 
   }
 }
 
+void ToShadingPointsImpl(const SurfaceSample* eval, size_t n, const WorldFrame& f, float* out) {
+  HWY_ALIGN double soa[kSampleRows * kShadingPointsStride];
+  for (size_t k = 0; k < n; ++k) WriteSampleRows(eval[k], soa + k, kShadingPointsStride);
+  RowsToShadingPointsImpl(soa, n, f, out);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace patchlight::detail
 HWY_AFTER_NAMESPACE();
@@ -116,10 +111,15 @@ namespace patchlight {
 namespace detail {
 
 HWY_EXPORT(ToShadingPointsImpl);
+HWY_EXPORT(RowsToShadingPointsImpl);
 
 void ToShadingPoints(const SurfaceSample* eval, std::size_t n, const WorldFrame& frame,
                      float* out) {
   HWY_DYNAMIC_DISPATCH(ToShadingPointsImpl)(eval, n, frame, out);
+}
+
+void RowsToShadingPoints(double* rows, std::size_t n, const WorldFrame& frame, float* out) {
+  HWY_DYNAMIC_DISPATCH(RowsToShadingPointsImpl)(rows, n, frame, out);
 }
 
 std::vector<std::int64_t> ShadingPointsTargets() {
@@ -145,23 +145,52 @@ ShadingPoint ShadingPointOf(const SurfaceSample& s, const WorldFrame& f) {
 
 }  // namespace detail
 
+namespace {
+
+// ShadeBatch's colours of points[0..n), batch item `first` + k, into colour[where[first + k]]
+// (colour[first + k] when `where` is null), non-finite channels set to 0.
+void LightPoints(const float* points, std::size_t n, const Material& m,
+                 std::span<const PreparedLight> lights, glm::vec3 ambient,
+                 const std::uint32_t* where, std::size_t first, glm::vec3* colour) {
+  constexpr std::size_t kStride = detail::kShadingPointsStride;
+  alignas(64) float rgb[3 * kStride];
+  ShadeBatch(points, kStride, n, m, lights, ambient, rgb, kStride);
+  for (std::size_t k = 0; k < n; ++k) {
+    glm::vec3 c(rgb[k], rgb[kStride + k], rgb[2 * kStride + k]);
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(c[i])) c[i] = 0.0f;
+    colour[where ? where[first + k] : first + k] = c;
+  }
+}
+
+}  // namespace
+
+void LightPatchSamples(const PatchSet& surface, int patch, std::span<const glm::dvec2> uv,
+                       const WorldFrame& frame, const Material& m,
+                       std::span<const PreparedLight> lights, glm::vec3 ambient,
+                       const std::uint32_t* where, glm::vec3* colour) {
+  constexpr std::size_t kBatch = detail::kShadingPointsMaxBatch;
+  constexpr std::size_t kStride = detail::kShadingPointsStride;
+  alignas(64) double rows[kSampleRows * kStride];
+  alignas(64) float points[kShadingRows * kStride];
+  for (std::size_t first = 0; first < uv.size(); first += kBatch) {
+    const std::size_t n = std::min(kBatch, uv.size() - first);
+    surface.EvaluateRows(patch, uv.subspan(first, n), rows, kStride);
+    detail::RowsToShadingPoints(rows, n, frame, points);
+    LightPoints(points, n, m, lights, ambient, where, first, colour);
+  }
+}
+
 void LightSamples(std::span<const SurfaceSample> eval, const WorldFrame& frame, const Material& m,
                   std::span<const PreparedLight> lights, glm::vec3 ambient,
                   const std::uint32_t* where, glm::vec3* colour) {
   constexpr std::size_t kBatch = detail::kShadingPointsMaxBatch;
   constexpr std::size_t kStride = detail::kShadingPointsStride;
   alignas(64) float points[kShadingRows * kStride];
-  alignas(64) float rgb[3 * kStride];
   for (std::size_t first = 0; first < eval.size(); first += kBatch) {
     const std::size_t n = std::min(kBatch, eval.size() - first);
     detail::ToShadingPoints(eval.data() + first, n, frame, points);
-    ShadeBatch(points, kStride, n, m, lights, ambient, rgb, kStride);
-    for (std::size_t k = 0; k < n; ++k) {
-      glm::vec3 c(rgb[k], rgb[kStride + k], rgb[2 * kStride + k]);
-      for (int i = 0; i < 3; ++i)
-        if (!std::isfinite(c[i])) c[i] = 0.0f;
-      colour[where ? where[first + k] : first + k] = c;
-    }
+    LightPoints(points, n, m, lights, ambient, where, first, colour);
   }
 }
 

@@ -46,6 +46,14 @@ void LightSamples(std::span<const SurfaceSample> eval, const WorldFrame& frame, 
                   std::span<const PreparedLight> lights, glm::vec3 ambient,
                   const std::uint32_t* where, glm::vec3* colour);
 
+/// LightSamples of patch `patch` of `surface` at uv[0..n), evaluated as rows
+/// (PatchSet::EvaluateRows) that the world-space step reads as they are: the same colours as
+/// LightSamples of PatchSet::Evaluate's samples, bit for bit, without the whole samples.
+void LightPatchSamples(const PatchSet& surface, int patch, std::span<const glm::dvec2> uv,
+                       const WorldFrame& frame, const Material& m,
+                       std::span<const PreparedLight> lights, glm::vec3 ambient,
+                       const std::uint32_t* where, glm::vec3* colour);
+
 namespace detail {
 
 /// Points per kernel pass (its buffers live on the stack); LightSamples splits larger batches.
@@ -62,6 +70,11 @@ ShadingPoint ShadingPointOf(const SurfaceSample& s, const WorldFrame& frame);
 /// shading/phong_batch.h: out[c·kShadingPointsStride + k] (rows up to n rounded up to a whole
 /// vector are written).
 void ToShadingPoints(const SurfaceSample* eval, std::size_t n, const WorldFrame& frame, float* out);
+
+/// ToShadingPoints of n ≤ kShadingPointsMaxBatch samples given as rows (surface.h's SampleRow
+/// layout, row stride kShadingPointsStride); rows n up to a whole vector are overwritten with
+/// padding.
+void RowsToShadingPoints(double* rows, std::size_t n, const WorldFrame& frame, float* out);
 
 /// The Highway targets this build has kernels for and this CPU runs, best first.
 std::vector<std::int64_t> ShadingPointsTargets();

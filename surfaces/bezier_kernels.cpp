@@ -9,8 +9,9 @@
 // the general path's do.
 //
 // One pass per block of Lanes points, everything in registers: the bases, the jet, the quotient
-// rule, the normal, then a transpose of the twelve result vectors into the caller's SurfaceSample
-// array (full-width stores of whole samples, no structure-of-arrays buffer).
+// rule, the normal, then either a transpose of the twelve result vectors into the caller's
+// SurfaceSample array (full-width stores of whole samples), or, for the shading's rows entry
+// point, P and N stored as they are, one row per coordinate (no transpose either way).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "surfaces/bezier_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -21,6 +22,7 @@
 #include "surfaces/normal.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
 
 HWY_BEFORE_NAMESPACE();
@@ -413,6 +415,28 @@ HWY_INLINE void StoreSamples(DD d, const Results& res, SurfaceSample* out) {
   for (size_t p = 0; p < hn::Lanes(d); ++p) out[p].normalDefined = true;
 }
 
+// The rows output (EvaluateBezierRegularRows): P and N of a block straight into their rows, and
+// 1 in the defined row (the caller overwrites the points it redoes); no transpose. A partial
+// block writes its `count` lanes only.
+struct RowsOut {
+  double* rows;
+  size_t stride;
+};
+
+HWY_INLINE void StoreRows(D d, const Results& res, const RowsOut& o, size_t first, size_t count) {
+  const V r[kSampleRows] = {res.r[0],  res.r[1],  res.r[2],       res.r[9],
+                            res.r[10], res.r[11], hn::Set(d, 1.0)};
+  if (count == hn::Lanes(d)) {
+    for (int c = 0; c < kSampleRows; ++c) hn::StoreU(r[c], d, o.rows + c * o.stride + first);
+    return;
+  }
+  HWY_ALIGN double lanes[kMaxLanes];
+  for (int c = 0; c < kSampleRows; ++c) {
+    hn::Store(r[c], d, lanes);
+    std::copy(lanes, lanes + count, o.rows + c * o.stride + first);
+  }
+}
+
 // Lanes (u,v) from interleaved pairs, clamped into the domain.
 HWY_INLINE void LoadUV(D d, const double* pairs, V& u, V& v) {
   hn::LoadInterleaved2(d, pairs, u, v);
@@ -431,11 +455,13 @@ HWY_INLINE size_t Unfinished(D d, M regular, size_t first, size_t count, std::ui
   return num;
 }
 
-// Blocks of Lanes points straight into `out`, kBlocks at a time while they last; the last partial
-// block is padded with the patch centre and goes through a local buffer.
-template <bool kRational, bool kBicubic, int kBlocks>
-size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
+// Blocks of Lanes points straight into `out` (SurfaceSample* or RowsOut), kBlocks at a time while
+// they last; the last partial block is padded with the patch centre and goes through a local
+// buffer.
+template <bool kRational, bool kBicubic, int kBlocks, class Out>
+size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, Out out,
            std::uint32_t* fallback) {
+  constexpr bool kRows = std::is_same_v<Out, RowsOut>;
   const D d;
   const size_t L = hn::Lanes(d);
   size_t numFallback = 0, k = 0;
@@ -448,7 +474,10 @@ size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSamp
       Blocks<kRational, kBicubic, kBlocks>(d, net, u, v, res);
       HWY_UNROLL(2)
       for (int b = 0; b < kBlocks; ++b) {
-        StoreSamples(d, res[b], out + k + b * L);
+        if constexpr (kRows)
+          StoreRows(d, res[b], out, k + b * L, L);
+        else
+          StoreSamples(d, res[b], out + k + b * L);
         numFallback += Unfinished(d, res[b].regular, k + b * L, L, fallback + numFallback);
       }
     }
@@ -457,25 +486,29 @@ size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSamp
   // Uninitialized room for one block (SurfaceSample's member initializers would zero it on
   // every call, a tenth of a one-point batch's time); StoreSamples writes every member.
   alignas(SurfaceSample) unsigned char tailBytes[sizeof(SurfaceSample) * kMaxLanes];
-  SurfaceSample* tail = reinterpret_cast<SurfaceSample*>(tailBytes);
+  [[maybe_unused]] SurfaceSample* tail = reinterpret_cast<SurfaceSample*>(tailBytes);
   for (; k < n; k += L) {
     const size_t count = std::min(L, n - k);
     const double* pairs = &uv[k].x;
-    SurfaceSample* dst = out + k;
     if (count < L) {
       for (size_t l = 0; l < L; ++l) {
         pad[2 * l] = l < count ? uv[k + l].x : 0.5;
         pad[2 * l + 1] = l < count ? uv[k + l].y : 0.5;
       }
       pairs = pad;
-      dst = tail;
     }
     V u, v;
     LoadUV(d, pairs, u, v);
     Results res;
     Blocks<kRational, kBicubic, 1>(d, net, &u, &v, &res);
-    StoreSamples(d, res, dst);
-    if (count < L) std::copy(tail, tail + count, out + k);
+    if constexpr (kRows) {
+      StoreRows(d, res, out, k, count);
+    } else if (count < L) {
+      StoreSamples(d, res, tail);
+      std::copy(tail, tail + count, out + k);
+    } else {
+      StoreSamples(d, res, out + k);
+    }
     numFallback += Unfinished(d, res.regular, k, count, fallback + numFallback);
   }
   return numFallback;
@@ -491,14 +524,25 @@ constexpr int CubicBlocks() {
   return 1;
 }
 
-size_t EvaluateRegular(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
-                       std::uint32_t* fallback) {
+template <class Out>
+size_t Dispatch(const BezierNetView& net, const glm::dvec2* uv, size_t n, Out out,
+                std::uint32_t* fallback) {
   const bool bicubic = net.degreeU == 3 && net.degreeV == 3;
   if (net.rational)
     return bicubic ? Run<true, true, CubicBlocks<true>()>(net, uv, n, out, fallback)
                    : Run<true, false, 1>(net, uv, n, out, fallback);
   return bicubic ? Run<false, true, CubicBlocks<false>()>(net, uv, n, out, fallback)
                  : Run<false, false, 1>(net, uv, n, out, fallback);
+}
+
+size_t EvaluateRegular(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
+                       std::uint32_t* fallback) {
+  return Dispatch(net, uv, n, out, fallback);
+}
+
+size_t EvaluateRegularRows(const BezierNetView& net, const glm::dvec2* uv, size_t n, double* rows,
+                           size_t stride, std::uint32_t* fallback) {
+  return Dispatch(net, uv, n, RowsOut{rows, stride}, fallback);
 }
 
 std::int64_t ThisTarget() {
@@ -513,11 +557,17 @@ HWY_AFTER_NAMESPACE();
 namespace patchlight::detail {
 
 HWY_EXPORT(EvaluateRegular);
+HWY_EXPORT(EvaluateRegularRows);
 HWY_EXPORT(ThisTarget);
 
 std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
                                   SurfaceSample* out, std::uint32_t* fallback) {
   return HWY_DYNAMIC_DISPATCH(EvaluateRegular)(net, uv, n, out, fallback);
+}
+
+std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
+                                      double* rows, std::size_t stride, std::uint32_t* fallback) {
+  return HWY_DYNAMIC_DISPATCH(EvaluateRegularRows)(net, uv, n, rows, stride, fallback);
 }
 
 std::vector<std::int64_t> BezierKernelTargets() {

@@ -55,6 +55,12 @@ inline constexpr std::size_t kBezierKernelMaxBatch = 256;
 std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
                                   SurfaceSample* out, std::uint32_t* fallback);
 
+/// EvaluateBezierRegular's P, N and normalDefined as rows, the SampleRow layout of
+/// PatchSet::EvaluateRows: rows[c·stride + k], k < n (stride ≥ n; nothing else is written).
+/// kSampleDefined is 1 at every point; the caller redoes the `fallback` points and writes them.
+std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
+                                      double* rows, std::size_t stride, std::uint32_t* fallback);
+
 /// The Highway targets (HWY_AVX3, HWY_AVX2, ...) this build has kernels for and this CPU runs,
 /// best first. Tests and benchmarks force each with hwy::SetSupportedTargetsForTest.
 std::vector<std::int64_t> BezierKernelTargets();

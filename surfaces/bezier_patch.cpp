@@ -370,6 +370,28 @@ void BezierPatch::EvaluateBatched(std::span<const glm::dvec2> uv,
   }
 }
 
+void BezierPatch::EvaluateRows(std::span<const glm::dvec2> uv, double* rows,
+                               std::size_t stride) const {
+  const detail::BezierNetView net{.hom = hom_.data(),
+                                  .degreeU = degreeU_,
+                                  .degreeV = degreeV_,
+                                  .rational = IsRational(),
+                                  .lengthScales = lengthScales_,
+                                  .apex = apex_};
+  constexpr size_t kChunk = detail::kBezierKernelMaxBatch;
+  std::array<std::uint32_t, kChunk> fallback;
+  for (size_t first = 0; first < uv.size(); first += kChunk) {
+    const size_t n = std::min(kChunk, uv.size() - first);
+    const size_t redo = detail::EvaluateBezierRegularRows(net, uv.data() + first, n, rows + first,
+                                                          stride, fallback.data());
+    for (size_t r = 0; r < redo; ++r) {
+      const size_t k = first + fallback[r];
+      WriteSampleRows(EvaluateAt({Clamp01(uv[k].x), Clamp01(uv[k].y)}, false, nullptr), rows + k,
+                      stride);
+    }
+  }
+}
+
 SurfaceSample BezierPatch::EvaluateOne(glm::dvec2 uv, SecondDerivatives* second) const {
   const glm::dvec2 p(Clamp01(uv.x), Clamp01(uv.y));
   return EvaluateAt(p, second != nullptr, second);
@@ -462,6 +484,12 @@ void BezierPatchSet::Evaluate(int patch, std::span<const glm::dvec2> uv,
                               std::span<SecondDerivatives> second) const {
   PL_BEZIER_CHECK(patch >= 0 && patch < NumPatches());
   patches_[patch].Evaluate(uv, out, second);
+}
+
+void BezierPatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+                                  std::size_t stride) const {
+  PL_BEZIER_CHECK(patch >= 0 && patch < NumPatches());
+  patches_[patch].EvaluateRows(uv, rows, stride);
 }
 
 Bounds3 BezierPatchSet::PatchBounds(int patch) const {

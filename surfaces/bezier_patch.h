@@ -84,6 +84,9 @@ class BezierPatch {
   /// whose results are bit for bit those of EvaluateOne, on every instruction set.
   void Evaluate(std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const;
+  /// Evaluate's P, N and normalDefined into rows, the layout of PatchSet::EvaluateRows: the same
+  /// kernels (the same bits), writing rows rather than whole samples.
+  void EvaluateRows(std::span<const glm::dvec2> uv, double* rows, std::size_t stride) const;
   /// One point, with second derivatives.
   SurfaceSample EvaluateOne(glm::dvec2 uv, SecondDerivatives* second = nullptr) const;
 
@@ -131,6 +134,8 @@ class BezierPatchSet final : public PatchSet {
   PatchDomain Domain(int) const override { return PatchDomain::Quad; }
   void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const override;
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+                    std::size_t stride) const override;
   Bounds3 PatchBounds(int patch) const override;
 
   /// Patch `patch` (0 ≤ patch < NumPatches()).

@@ -20,6 +20,7 @@
 #include <glm/vec3.hpp>
 
 #include <algorithm>
+#include <cstddef>
 #include <limits>
 #include <span>
 
@@ -69,6 +70,29 @@ struct SurfaceSample {
   bool normalDefined = false;
 };
 
+/// The rows of PatchSet::EvaluateRows: position, unit normal, and 1 where normalDefined (else 0).
+enum SampleRow : int {
+  kSamplePx,
+  kSamplePy,
+  kSamplePz,
+  kSampleNx,
+  kSampleNy,
+  kSampleNz,
+  kSampleDefined,
+  kSampleRows
+};
+
+/// One sample into rows: at[c·stride] for each SampleRow c.
+inline void WriteSampleRows(const SurfaceSample& s, double* at, std::size_t stride) {
+  at[kSamplePx * stride] = s.P.x;
+  at[kSamplePy * stride] = s.P.y;
+  at[kSamplePz * stride] = s.P.z;
+  at[kSampleNx * stride] = s.N.x;
+  at[kSampleNy * stride] = s.N.y;
+  at[kSampleNz * stride] = s.N.z;
+  at[kSampleDefined * stride] = s.normalDefined ? 1.0 : 0.0;
+}
+
 /// Second derivatives at one (u,v).
 struct SecondDerivatives {
   glm::dvec3 d2Pduu{0.0};  ///< ∂²P/∂u²
@@ -91,6 +115,21 @@ class PatchSet {
   /// Coordinates outside the domain are clamped into it.
   virtual void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                         std::span<SecondDerivatives> second = {}) const = 0;
+
+  /// Evaluates patch `patch` at every uv[k] into rows (structure of arrays, what batched
+  /// shading reads): rows[c·stride + k] for each SampleRow c, stride ≥ uv.size(). The values
+  /// are Evaluate's bit for bit (kSampleDefined is 1 where normalDefined, else 0). The default
+  /// goes through Evaluate and transposes; a set with a vector kernel writes the rows directly.
+  virtual void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+                            std::size_t stride) const {
+    constexpr std::size_t kChunk = 32;
+    SurfaceSample s[kChunk];
+    for (std::size_t first = 0; first < uv.size(); first += kChunk) {
+      const std::size_t n = std::min(kChunk, uv.size() - first);
+      Evaluate(patch, uv.subspan(first, n), std::span<SurfaceSample>(s, n));
+      for (std::size_t k = 0; k < n; ++k) WriteSampleRows(s[k], rows + first + k, stride);
+    }
+  }
 
   /// Conservative bounds of the patch (its control hull, or tighter).
   virtual Bounds3 PatchBounds(int patch) const = 0;

@@ -57,6 +57,10 @@ class TrimmedPatchSet final : public PatchSet {
                 std::span<SecondDerivatives> second = {}) const override {
     base_->Evaluate(patch, uv, out, second);
   }
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+                    std::size_t stride) const override {
+    base_->EvaluateRows(patch, uv, rows, stride);
+  }
   Bounds3 PatchBounds(int patch) const override { return base_->PatchBounds(patch); }
 
   /// The patch's trim, or nullptr when the patch is untrimmed.

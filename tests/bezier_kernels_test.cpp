@@ -145,6 +145,73 @@ TEST(BezierKernelsTest, EveryTargetMatchesTheGeneralPathBitForBit) {
   EXPECT_GT(undefined, 0);
 }
 
+// The same set seen only through PatchSet::Evaluate: its EvaluateRows is the default one (through
+// Evaluate, then a transpose).
+class EvaluateOnly final : public PatchSet {
+ public:
+  explicit EvaluateOnly(const BezierPatchSet& set) : set_(set) {}
+  int NumPatches() const override { return set_.NumPatches(); }
+  PatchDomain Domain(int patch) const override { return set_.Domain(patch); }
+  void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
+                std::span<SecondDerivatives> second = {}) const override {
+    set_.Evaluate(patch, uv, out, second);
+  }
+  Bounds3 PatchBounds(int patch) const override { return set_.PatchBounds(patch); }
+
+ private:
+  const BezierPatchSet& set_;
+};
+
+// The rows entry point (PatchSet::EvaluateRows: the kernels storing P and N as rows, the general
+// path redoing the points they hand back) gives Evaluate's P, N and normalDefined bit for bit on
+// every target, at every batch size, and writes nothing past its n columns; the default
+// implementation (through Evaluate) gives the same rows.
+TEST(BezierKernelsTest, RowsAreEvaluateBitForBitOnEveryTarget) {
+  const BezierPatchSet set(Patches());
+  const EvaluateOnly plain(set);
+  const std::vector<glm::dvec2> uv = Points();
+  std::vector<std::vector<SurfaceSample>> expected(set.NumPatches());
+  for (int p = 0; p < set.NumPatches(); ++p)
+    for (const glm::dvec2& q : uv) expected[p].push_back(set.Patch(p).EvaluateOne(q));
+  auto sameRow = [](double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+  };
+  constexpr double kUntouched = -12345.0;
+  int undefined = 0;
+  for (std::int64_t target : detail::BezierKernelTargets()) {
+    const ForcedTarget forced(target);
+    const std::string name = detail::BezierKernelTargetName(target);
+    for (int p = 0; p < set.NumPatches(); ++p) {
+      for (size_t count : {size_t(1), size_t(5), size_t(8), size_t(17), size_t(33), uv.size()}) {
+        for (const PatchSet* source :
+             {static_cast<const PatchSet*>(&set), static_cast<const PatchSet*>(&plain)}) {
+          const size_t stride = count + 3;
+          std::vector<double> rows(kSampleRows * stride, kUntouched);
+          source->EvaluateRows(p, std::span(uv).subspan(0, count), rows.data(), stride);
+          for (size_t k = 0; k < stride; ++k) {
+            if (k >= count) {
+              for (int c = 0; c < kSampleRows; ++c)
+                ASSERT_EQ(rows[c * stride + k], kUntouched) << name << " column " << k;
+              continue;
+            }
+            const SurfaceSample& e = expected[p][k];
+            auto at = [&](int c) { return rows[c * stride + k]; };
+            ASSERT_TRUE(sameRow(at(kSamplePx), e.P.x) && sameRow(at(kSamplePy), e.P.y) &&
+                        sameRow(at(kSamplePz), e.P.z) && sameRow(at(kSampleNx), e.N.x) &&
+                        sameRow(at(kSampleNy), e.N.y) && sameRow(at(kSampleNz), e.N.z) &&
+                        at(kSampleDefined) == (e.normalDefined ? 1.0 : 0.0))
+                << name << " patch " << p << " batch of " << count << " point " << k
+                << (source == &set ? " (kernel rows)" : " (default rows)");
+            undefined += e.normalDefined ? 0 : 1;
+          }
+        }
+      }
+    }
+  }
+  // The cone's apex edge was among the points: the redone points' rows were checked too.
+  EXPECT_GT(undefined, 0);
+}
+
 TEST(BezierKernelsTest, DegeneratePointsGetTheLimitNormalOnEveryTarget) {
   // Independent of the general path: the sphere's poles are (0,0,±1) and the teapot's knob
   // (patches 20-23) has a vertical normal along its collapsed v = 0 edge.

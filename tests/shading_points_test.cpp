@@ -7,6 +7,8 @@
 
 #include "shading/materials.h"
 #include "shading/phong_batch.h"
+#include "surfaces/bezier_patch.h"
+#include "surfaces/builtin_models.h"
 
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
@@ -18,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -145,6 +148,38 @@ TEST(ShadingPointsTest, LightSamplesIsShadeAtTheScalarPoints) {
       ASSERT_LE(std::abs(colour[where[k]][c] - expected[c]),
                 powBound + 8.0f * 1.2e-7f * std::abs(expected[c]))
           << "point " << k << " channel " << c;
+  }
+}
+
+// LightPatchSamples (evaluation as rows, read as they are) gives LightSamples' colours of the
+// same points evaluated as whole samples, bit for bit: the rows hold Evaluate's bits and the
+// world-space step and the lighting are the same code. The teapot's patches, including the
+// poles the kernels hand back, 600 points (three passes), scattered.
+TEST(ShadingPointsTest, LightPatchSamplesIsLightSamplesOfEvaluate) {
+  std::string error;
+  const std::shared_ptr<const BezierPatchSet> teapot = BuiltinModel("builtin:teapot", &error);
+  ASSERT_TRUE(teapot) << error;
+  const Material m = *FindMaterialPreset("plastic");
+  const std::vector<PreparedLight> lights = {PrepareLight(Light{
+      .type = LightType::Point, .intensity = glm::vec3(0.85f), .position = {4.0f, -6.0f, 5.0f}})};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<glm::dvec2> uv;
+  for (double t : {0.0, 0.5, 1.0}) uv.push_back({t, 0.0}), uv.push_back({t, 1.0});
+  while (uv.size() < 600) uv.push_back({unit(rng), unit(rng)});
+  std::vector<std::uint32_t> where(uv.size());
+  for (size_t k = 0; k < where.size(); ++k) where[k] = std::uint32_t(where.size() - 1 - k);
+  std::vector<SurfaceSample> eval(uv.size());
+  for (const WorldFrame& f : Frames()) {
+    for (int patch : {0, 20, teapot->NumPatches() - 1}) {
+      teapot->Evaluate(patch, uv, eval);
+      std::vector<glm::vec3> expected(uv.size()), got(uv.size(), glm::vec3(-1.0f));
+      LightSamples(eval, f, m, lights, glm::vec3(1.0f), where.data(), expected.data());
+      LightPatchSamples(*teapot, patch, uv, f, m, lights, glm::vec3(1.0f), where.data(),
+                        got.data());
+      for (size_t k = 0; k < uv.size(); ++k)
+        ASSERT_TRUE(SameBits(got[k], expected[k])) << "patch " << patch << " point " << k;
+    }
   }
 }
 
