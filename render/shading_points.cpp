@@ -155,11 +155,18 @@ void LightPoints(const float* points, std::size_t n, const Material& m,
   constexpr std::size_t kStride = detail::kShadingPointsStride;
   alignas(64) float rgb[3 * kStride];
   ShadeBatch(points, kStride, n, m, lights, ambient, rgb, kStride);
-  for (std::size_t k = 0; k < n; ++k) {
-    glm::vec3 c(rgb[k], rgb[kStride + k], rgb[2 * kStride + k]);
-    for (int i = 0; i < 3; ++i)
-      if (!std::isfinite(c[i])) c[i] = 0.0f;
-    colour[where ? where[first + k] : first + k] = c;
+  // Non-finite channels to 0 row by row (a loop without branches, which the compiler
+  // vectorizes), then the scatter.
+  for (int row = 0; row < 3; ++row) {
+    float* const c = rgb + row * kStride;
+    for (std::size_t k = 0; k < n; ++k) c[k] = std::isfinite(c[k]) ? c[k] : 0.0f;
+  }
+  if (where) {
+    for (std::size_t k = 0; k < n; ++k)
+      colour[where[first + k]] = glm::vec3(rgb[k], rgb[kStride + k], rgb[2 * kStride + k]);
+  } else {
+    for (std::size_t k = 0; k < n; ++k)
+      colour[first + k] = glm::vec3(rgb[k], rgb[kStride + k], rgb[2 * kStride + k]);
   }
 }
 
