@@ -20,7 +20,7 @@ namespace patchlight {
 
 /// What a render shows: the lecture notes' steps, then the data views.
 enum class RenderMode {
-  Phong,      ///< per-sample lighting with the exact normal (the default)
+  Phong,      ///< lighting with the exact normal (the default; RenderOptions::shade says where)
   PhongMesh,  ///< per-sample lighting with interpolated mesh-derived vertex normals
   Gouraud,    ///< lighting at grid vertices, interpolated
   Facet,      ///< each mesh triangle lit with its own face normal

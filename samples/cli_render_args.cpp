@@ -107,8 +107,10 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* args) {
   cmd->add_option("--ortho", args->orthoHeight,
                   "Orthographic projection with this view height in world units")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--mode", args->mode,
-                  "What to show (default phong: per-sample lighting with the exact normal)")
+  cmd->add_option(
+         "--mode", args->mode,
+         "What to show (default phong: Phong lighting with the exact normal, at each pixel's "
+         "visible patches, or at every sample with --shade per-sample)")
       ->check(CLI::IsMember(
           std::vector<std::string>(RenderModeNames().begin(), RenderModeNames().end())));
   cmd->add_option("--light", args->lights,
