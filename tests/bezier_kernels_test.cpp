@@ -9,6 +9,7 @@
 
 #include "surfaces/bezier_patch.h"
 #include "surfaces/builtin_models.h"
+#include "tests/forced_target.h"
 
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
@@ -23,14 +24,6 @@
 
 namespace patchlight {
 namespace {
-
-// Restores Highway's own target choice when a test ends, however it ends.
-struct ForcedTarget {
-  explicit ForcedTarget(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
-  ~ForcedTarget() { hwy::SetSupportedTargetsForTest(0); }
-  ForcedTarget(const ForcedTarget&) = delete;
-  ForcedTarget& operator=(const ForcedTarget&) = delete;
-};
 
 bool SameBits(const glm::dvec3& a, const glm::dvec3& b) {
   for (int c = 0; c < 3; ++c)

@@ -7,6 +7,7 @@
 //    [0, 1] with weights of one sign carry at most ~600 roundings of 2^-24 ≈ 6e-8 each).
 // Padding slots weigh 0 and background output pixels are written as 0.
 #include "render/film_kernels.h"
+#include "tests/forced_target.h"
 
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
@@ -19,13 +20,6 @@
 
 namespace patchlight {
 namespace {
-
-struct ForcedTarget {
-  explicit ForcedTarget(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
-  ~ForcedTarget() { hwy::SetSupportedTargetsForTest(0); }
-  ForcedTarget(const ForcedTarget&) = delete;
-  ForcedTarget& operator=(const ForcedTarget&) = delete;
-};
 
 // A random tile: `spp` samples per sample pixel padded to `slots`, a margin of `m` pixels.
 struct Tile {

@@ -15,6 +15,7 @@
 #include "shading/phong_batch.h"
 
 #include "shading/materials.h"
+#include "tests/forced_target.h"
 
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
@@ -31,14 +32,6 @@
 
 namespace patchlight {
 namespace {
-
-// Restores Highway's own target choice when a test ends, however it ends.
-struct ForcedTarget {
-  explicit ForcedTarget(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
-  ~ForcedTarget() { hwy::SetSupportedTargetsForTest(0); }
-  ForcedTarget(const ForcedTarget&) = delete;
-  ForcedTarget& operator=(const ForcedTarget&) = delete;
-};
 
 TEST(PhongBatchTest, PowerIsWithinItsBoundOnEveryTarget) {
   // x over [0, 1]: a uniform grid, a geometric one down to subnormals, and the ends.

@@ -16,6 +16,7 @@
 #include "render/dicer.h"
 #include "render/rasterizer.h"
 #include "surfaces/builtin_models.h"
+#include "tests/forced_target.h"
 #include "tests/trim_render_shapes.h"
 
 #include <gtest/gtest.h>
@@ -29,13 +30,6 @@
 
 namespace patchlight {
 namespace {
-
-struct ForcedTarget {
-  explicit ForcedTarget(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
-  ~ForcedTarget() { hwy::SetSupportedTargetsForTest(0); }
-  ForcedTarget(const ForcedTarget&) = delete;
-  ForcedTarget& operator=(const ForcedTarget&) = delete;
-};
 
 template <class T>
 void ExpectSameBits(const std::vector<T>& a, const std::vector<T>& b, const std::string& what) {

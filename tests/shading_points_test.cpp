@@ -9,6 +9,7 @@
 #include "shading/phong_batch.h"
 #include "surfaces/bezier_patch.h"
 #include "surfaces/builtin_models.h"
+#include "tests/forced_target.h"
 
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
@@ -27,13 +28,6 @@
 
 namespace patchlight {
 namespace {
-
-struct ForcedTarget {
-  explicit ForcedTarget(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
-  ~ForcedTarget() { hwy::SetSupportedTargetsForTest(0); }
-  ForcedTarget(const ForcedTarget&) = delete;
-  ForcedTarget& operator=(const ForcedTarget&) = delete;
-};
 
 bool SameBits(const glm::vec3& a, const glm::vec3& b) {
   for (int c = 0; c < 3; ++c)
