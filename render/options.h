@@ -63,8 +63,10 @@ enum class ShadeFrequency {
   /// Once per pixel and visible patch, at the mean (u,v) of the patch's covered samples in that
   /// pixel (what multisampling does); every one of those samples takes that colour.
   PerPixel,
-  /// Once per sample, at the sample's own (u,v): the reference the per-pixel result is checked
-  /// against (tests/render_test.cpp states the threshold).
+  /// Once per sample, at the sample's own (u,v), the default: every visible sample lit with the
+  /// exact normal there. Batched (render/shading_points.h), it costs at most 1.25× PerPixel
+  /// (docs/performance.md); PerPixel agrees with it within the bounds tests/render_test.cpp
+  /// states.
   PerSample,
 };
 
@@ -101,7 +103,7 @@ struct RenderOptions {
   /// Fill RenderStats::tileCosts and patchTiles (bench/tile_costs.cpp: the cost map that the
   /// scaling figures are computed from). Off: they stay empty.
   bool recordCosts = false;
-  ShadeFrequency shade = ShadeFrequency::PerPixel;
+  ShadeFrequency shade = ShadeFrequency::PerSample;
   /// Phong and Normals modes: move each shading point's (u,v) by Newton steps onto the surface
   /// point that projects exactly onto its samples' (mean) position (render/exact_hits.h).
   bool exactHits = false;

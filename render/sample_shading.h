@@ -1,11 +1,13 @@
 // patchlight — render: the shading pass. The tile's visible samples are grouped by patch (a
-// counting sort); in the exact-normal modes (phong, normals) each pixel's samples of one patch
-// are shaded once, at the mean of their (u,v) — a point on the surface, as multisampling does
-// it — unless RenderOptions::shade asks for every sample at its own (u,v), which the mesh modes
-// always do. Each group is evaluated with one batched PatchSet::Evaluate call, and the exact normal
-// is carried to world space by the inverse transpose of worldFromObject, flipped for
-// SceneObject::flipNormals, and turned toward the viewer (two-sided lighting) before Shade();
-// the phong mode does these steps and the lighting in vector batches (render/shading_points.h).
+// counting sort), and each sample is shaded at its own (u,v); in the exact-normal modes (phong,
+// normals) RenderOptions::shade may instead ask for each pixel's samples of one patch to be
+// shaded once, at the mean of their (u,v) — a point on the surface, as multisampling does it
+// (the mesh modes always shade every sample). Each group is evaluated in one batched call
+// (PatchSet::Evaluate; the phong mode's per-sample path takes PatchSet::EvaluateRows' rows, read by
+// the lighting as they are), and the exact normal is carried to world space by the inverse
+// transpose of worldFromObject, flipped for SceneObject::flipNormals, and turned toward the viewer
+// (two-sided lighting) before Shade(); the phong mode does these steps and the lighting in vector
+// batches (render/shading_points.h).
 //
 // The mesh modes shade from a NormalMesh of each object (surfaces/mesh_normals.h, level N per
 // patch, one normal method), built once per render: the fine dicing still decides visibility,
@@ -78,7 +80,7 @@ double ErrorAngleDegrees(const glm::dvec3& a, const glm::dvec3& b);
 /// Everything the pass reads, prepared once per render; read-only (shared by threads).
 struct ShadingSetup {
   RenderMode mode = RenderMode::Phong;
-  ShadeFrequency shade = ShadeFrequency::PerPixel;
+  ShadeFrequency shade = ShadeFrequency::PerSample;
   bool exactHits = false;  ///< RenderOptions::exactHits (render/exact_hits.h)
   const Scene* scene = nullptr;
   const Camera* camera = nullptr;

@@ -109,8 +109,8 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* args) {
       ->check(CLI::PositiveNumber);
   cmd->add_option(
          "--mode", args->mode,
-         "What to show (default phong: Phong lighting with the exact normal, at each pixel's "
-         "visible patches, or at every sample with --shade per-sample)")
+         "What to show (default phong: Phong lighting with the exact normal at every visible "
+         "sample; --shade per-pixel lights once per pixel and visible patch)")
       ->check(CLI::IsMember(
           std::vector<std::string>(RenderModeNames().begin(), RenderModeNames().end())));
   cmd->add_option("--light", args->lights,
@@ -136,15 +136,15 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* args) {
                   "visibility only: shading is at the exact (u,v) either way")
       ->check(CLI::Range(0.05, 64.0));
   cmd->add_option("--shade", args->shade,
-                  "How often to light the exact-normal modes (phong, normals): per-pixel, once "
-                  "per pixel and visible patch at the mean (u,v) of its samples, or per-sample "
-                  "(default per-pixel; the mesh modes always shade per sample)")
+                  "How often to light the exact-normal modes (phong, normals): per-sample, every "
+                  "visible sample at its own (u,v) (the default; the mesh modes always do), or "
+                  "per-pixel, once per pixel and visible patch at the mean (u,v) of its samples")
       ->check(CLI::IsMember({"per-pixel", "per-sample"}));
   cmd->add_flag("--exact-hits", args->exactHits,
                 "phong, normals: move each shading point by Newton steps onto the surface point "
                 "that projects exactly onto its samples' position, instead of the micropolygon's "
-                "interpolated (u,v) (two Newton steps: about +15% CPU time for the default "
-                "teapot)");
+                "interpolated (u,v) (two Newton steps per shading point: about 2.3x the CPU "
+                "time for the default teapot, +15% with --shade per-pixel)");
   cmd->add_option("--seed", args->seed, "Seed of the sample jitter (default 0)");
   cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)")
       ->check(CLI::Range(0, 1024));

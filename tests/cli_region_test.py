@@ -16,8 +16,8 @@ import tempfile
 
 FRAME = ["--size", "160x120", "--spp", "4", "-q"]
 # Every split is also assembled in-process by tests/region_test.cpp; here a few go through the
-# files: per-pixel shading with a Z AOV in the EXRs, and 3x1 per-sample RGBA-only EXRs that
-# merge into a PNG.
+# files: per-sample shading (the default) with a Z AOV in the EXRs, and 3x1 per-pixel RGBA-only
+# EXRs that merge into a PNG.
 SPLITS = {
     "2x2": ["0,0,80,60", "80,0,160,60", "0,60,80,120", "80,60,160,120"],
     "one_pixel": ["0,0,70,120", "70,0,71,120", "71,0,160,119", "71,119,160,120"],
@@ -81,19 +81,19 @@ def main():
                 if not identical(path("full.exr"), path("pasted.exr")):
                     failures.append(f"{name}: oiiotool --paste differs from the whole render")
 
-        # Per-sample shading, 3x1: PNG regions merge into the whole render's bytes; EXR regions
+        # Per-pixel shading, 3x1: PNG regions merge into the whole render's bytes; EXR regions
         # merge into a PNG with the whole render's pixels (the attributes come back from the EXR
         # in another order, so the bytes differ).
-        opts = FRAME + ["--shade", "per-sample"]
-        run([patchlight, "render"] + opts + ["-o", path("full_ps.png")])
-        pngs = render_regions(opts, THREE_BY_ONE, ".png", "ps")
-        exrs = render_regions(opts, THREE_BY_ONE, ".exr", "ps")
-        run([patchlight, "merge", "-q", "-o", path("merged_ps.png")] + pngs)
-        if not same_bytes(path("merged_ps.png"), path("full_ps.png")):
-            failures.append("per-sample 3x1: merged PNG differs from the whole render's PNG")
+        opts = FRAME + ["--shade", "per-pixel"]
+        run([patchlight, "render"] + opts + ["-o", path("full_pp.png")])
+        pngs = render_regions(opts, THREE_BY_ONE, ".png", "pp")
+        exrs = render_regions(opts, THREE_BY_ONE, ".exr", "pp")
+        run([patchlight, "merge", "-q", "-o", path("merged_pp.png")] + pngs)
+        if not same_bytes(path("merged_pp.png"), path("full_pp.png")):
+            failures.append("per-pixel 3x1: merged PNG differs from the whole render's PNG")
         run([patchlight, "merge", "-q", "-o", path("from_exr.png")] + exrs)
-        if idiff and not identical(path("from_exr.png"), path("full_ps.png")):
-            failures.append("per-sample 3x1: EXR regions merged into a PNG differ from the render")
+        if idiff and not identical(path("from_exr.png"), path("full_pp.png")):
+            failures.append("per-pixel 3x1: EXR regions merged into a PNG differ from the render")
     if not (oiiotool and idiff):
         print("cli_region: oiiotool or idiff not found: the EXR pixel and oiiotool checks were "
               "skipped")

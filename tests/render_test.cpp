@@ -443,6 +443,7 @@ ShadeDifference PerPixelVersusPerSample(int width) {
   scene.objects.push_back({BuiltinModel("builtin:teapot", &error)});
   scene.autoCamera = true;
   RenderOptions opt{.width = width, .height = width * 9 / 16, .samplesPerPixel = 16};
+  opt.shade = ShadeFrequency::PerPixel;
   const Image perPixel = Render(scene, opt, &error).image;
   opt.shade = ShadeFrequency::PerSample;
   const Image perSample = Render(scene, opt, &error).image;
