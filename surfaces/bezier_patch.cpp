@@ -345,17 +345,21 @@ void BezierPatch::Evaluate(std::span<const glm::dvec2> uv, std::span<SurfaceSamp
   }
 }
 
+detail::BezierNetView BezierPatch::NetView() const {
+  return {.hom = hom_.data(),
+          .degreeU = degreeU_,
+          .degreeV = degreeV_,
+          .rational = IsRational(),
+          .lengthScales = lengthScales_,
+          .apex = apex_};
+}
+
 // The render path's hot call: every point through the vector kernels, which finish the
 // regular ones (bit for bit as EvaluateAt would) and hand back the rest: degenerate
 // Jacobians, whose normal needs second derivatives, and points on a cone apex's edge.
 void BezierPatch::EvaluateBatched(std::span<const glm::dvec2> uv,
                                   std::span<SurfaceSample> out) const {
-  const detail::BezierNetView net{.hom = hom_.data(),
-                                  .degreeU = degreeU_,
-                                  .degreeV = degreeV_,
-                                  .rational = IsRational(),
-                                  .lengthScales = lengthScales_,
-                                  .apex = apex_};
+  const detail::BezierNetView net = NetView();
   // Chunks bound the index buffer; 256 points amortize the dispatch many times over.
   constexpr size_t kChunk = detail::kBezierKernelMaxBatch;
   std::array<std::uint32_t, kChunk> fallback;
@@ -372,12 +376,7 @@ void BezierPatch::EvaluateBatched(std::span<const glm::dvec2> uv,
 
 void BezierPatch::EvaluateRows(std::span<const glm::dvec2> uv, double* rows,
                                std::size_t stride) const {
-  const detail::BezierNetView net{.hom = hom_.data(),
-                                  .degreeU = degreeU_,
-                                  .degreeV = degreeV_,
-                                  .rational = IsRational(),
-                                  .lengthScales = lengthScales_,
-                                  .apex = apex_};
+  const detail::BezierNetView net = NetView();
   constexpr size_t kChunk = detail::kBezierKernelMaxBatch;
   std::array<std::uint32_t, kChunk> fallback;
   for (size_t first = 0; first < uv.size(); first += kChunk) {

@@ -30,6 +30,10 @@
 
 namespace patchlight {
 
+namespace detail {
+struct BezierNetView;  // surfaces/bezier_kernels.h
+}  // namespace detail
+
 /// Highest degree per direction (the .bpt format's limit, and the size of the basis buffers).
 inline constexpr int kMaxBezierDegree = 15;
 
@@ -109,6 +113,8 @@ class BezierPatch {
   std::vector<glm::dvec4> Homogeneous() const;
   SurfaceSample EvaluateAt(glm::dvec2 uv, bool wantSecond, SecondDerivatives* second) const;
   void EvaluateBatched(std::span<const glm::dvec2> uv, std::span<SurfaceSample> out) const;
+  /// The net as the vector kernels read it (surfaces/bezier_kernels.h).
+  detail::BezierNetView NetView() const;
 
   int degreeU_ = 1;
   int degreeV_ = 1;
