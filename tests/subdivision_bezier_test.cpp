@@ -4,6 +4,7 @@
 // returns, on every Catmull-Clark shape of the test data (creases, corners, holes,
 // boundaries, extraordinary vertices, the car).
 #include "surfaces/subdivision_surface.h"
+#include "tests/subdiv_test_data.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -17,20 +18,6 @@
 
 namespace patchlight {
 namespace {
-
-const std::string kDataDir = std::string(PATCHLIGHT_TEST_DATA_DIR) + "/subdiv/";
-const std::vector<std::string> kShapes{
-    "catmark_car",          "catmark_chaikin1",      "catmark_cube",
-    "catmark_cube_corner0", "catmark_cube_creases0", "catmark_dart_edgecorner",
-    "catmark_edgecorner",   "catmark_gregory_test1", "catmark_pyramid",
-    "catmark_torus",        "catmark_xord_boundary", "catmark_xord_interior"};
-
-ObjCage LoadCage(const std::string& name) {
-  std::string error;
-  auto cage = ReadObjCageFile(kDataDir + name + ".obj", error);
-  EXPECT_TRUE(cage) << error;
-  return cage ? *cage : ObjCage{};
-}
 
 std::unique_ptr<SubdivisionSurface> Build(const ObjCage& cage, bool bezier) {
   std::string error;
@@ -88,7 +75,7 @@ int CountRegularInteriorFaces(const ObjCage& cage) {
 
 TEST(SubdivisionBezierTest, RegularInteriorFacesTakeTheBezierPathAndNoOthers) {
   int total = 0;
-  for (const std::string& name : kShapes) {
+  for (const std::string& name : kCatmarkShapes) {
     const ObjCage cage = LoadCage(name);
     auto fast = Build(cage, true);
     auto bfr = Build(cage, false);
@@ -120,7 +107,7 @@ TEST(SubdivisionBezierTest, BezierFacesAgreeWithBfr) {
   for (double t : {0.0, 0.5, 1.0})
     uv.push_back({t, 0.0}), uv.push_back({t, 1.0}), uv.push_back({0.0, t}), uv.push_back({1.0, t});
   while (uv.size() < 40) uv.push_back({unit(rng), unit(rng)});
-  for (const std::string& name : kShapes) {
+  for (const std::string& name : kCatmarkShapes) {
     const ObjCage cage = LoadCage(name);
     auto fast = Build(cage, true);
     auto bfr = Build(cage, false);

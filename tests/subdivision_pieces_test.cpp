@@ -5,6 +5,7 @@
 // creases and piece edges included), and the car's image.
 #include "render/renderer.h"
 #include "surfaces/subdivision_surface.h"
+#include "tests/subdiv_test_data.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -21,20 +22,6 @@
 namespace patchlight {
 namespace {
 
-const std::string kDataDir = std::string(PATCHLIGHT_TEST_DATA_DIR) + "/subdiv/";
-const std::vector<std::string> kShapes{
-    "catmark_car",          "catmark_chaikin1",      "catmark_cube",
-    "catmark_cube_corner0", "catmark_cube_creases0", "catmark_dart_edgecorner",
-    "catmark_edgecorner",   "catmark_gregory_test1", "catmark_pyramid",
-    "catmark_torus",        "catmark_xord_boundary", "catmark_xord_interior"};
-
-ObjCage LoadCage(const std::string& name) {
-  std::string error;
-  auto cage = ReadObjCageFile(kDataDir + name + ".obj", error);
-  EXPECT_TRUE(cage) << error;
-  return cage ? *cage : ObjCage{};
-}
-
 std::unique_ptr<SubdivisionSurface> Build(const ObjCage& cage, bool fast) {
   std::string error;
   auto s = SubdivisionSurface::Create(
@@ -44,7 +31,7 @@ std::unique_ptr<SubdivisionSurface> Build(const ObjCage& cage, bool fast) {
 }
 
 TEST(SubdivisionPiecesTest, EveryQuadTakesAFastPath) {
-  for (const std::string& name : kShapes) {
+  for (const std::string& name : kCatmarkShapes) {
     const ObjCage cage = LoadCage(name);
     auto fast = Build(cage, true);
     auto bfr = Build(cage, false);
@@ -108,7 +95,7 @@ TEST(SubdivisionPiecesTest, PiecesAgreeWithBfr) {
   const std::vector<glm::dvec2> uv = TestPoints();
   double maxP = 0, maxD = 0, maxN = 0, maxD2 = 0;
   std::string maxNWhere;
-  for (const std::string& name : kShapes) {
+  for (const std::string& name : kCatmarkShapes) {
     const ObjCage cage = LoadCage(name);
     auto fast = Build(cage, true);
     auto bfr = Build(cage, false);

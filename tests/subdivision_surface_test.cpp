@@ -1,6 +1,7 @@
 #include "surfaces/subdivision_surface.h"
 
 #include "surfaces/bezier_patch.h"
+#include "tests/subdiv_test_data.h"
 
 // Far is the independent oracle here (uniform refinement and limit masks), as in OpenSubdiv's
 // own bfr_evaluate regression test; the library itself only uses Bfr.
@@ -29,19 +30,10 @@ namespace {
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
 
-const std::string kDataDir = std::string(PATCHLIGHT_TEST_DATA_DIR) + "/subdiv/";
-
 SubdivisionScheme SchemeOf(const std::string& name) {
   if (name.rfind("loop_", 0) == 0) return SubdivisionScheme::Loop;
   if (name.rfind("bilinear_", 0) == 0) return SubdivisionScheme::Bilinear;
   return SubdivisionScheme::Catmark;
-}
-
-ObjCage LoadCage(const std::string& name) {
-  std::string error;
-  auto cage = ReadObjCageFile(kDataDir + name + ".obj", error);
-  EXPECT_TRUE(cage) << error;
-  return cage ? *cage : ObjCage{};
 }
 
 std::unique_ptr<SubdivisionSurface> Build(const ObjCage& cage, SubdivisionOptions options) {
