@@ -1,6 +1,8 @@
 // Dicing: screen-space rates per edge, the stitched parameter-space grid, projection.
 #include "render/dicer.h"
 
+#include "render/scene/scene.h"
+
 #include "surfaces/tessellation.h"
 #include "surfaces/trim_patch_set.h"
 
@@ -337,6 +339,30 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
       [](const MicropolygonChunk& a, const MicropolygonChunk& b) { return a.z0 < b.z0; });
   out->z0 = out->chunks.empty() ? 1e30f : out->chunks.front().z0;
   return true;
+}
+
+Bounds3 SceneWorldBounds(const Scene& scene) {
+  Bounds3 world;
+  for (const SceneObject& obj : scene.objects) {
+    const Bounds3 b = obj.surface->Bounds();
+    if (b.Empty()) continue;
+    for (int k = 0; k < 8; ++k) {
+      const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
+                         (k & 4) ? b.max.z : b.min.z);
+      world.Extend(glm::dvec3(obj.worldFromObject * glm::dvec4(q, 1.0)));
+    }
+  }
+  return world;
+}
+
+DiceOptions RenderDiceOptions(const Bounds3& world, const glm::dvec3& eye, double shadingRate,
+                              int filterMargin) {
+  DiceOptions dice;
+  dice.shadingRate = shadingRate;
+  dice.margin = filterMargin + 1.0;
+  const double sceneScale = glm::length(eye - world.Center()) + glm::length(world.Diagonal());
+  dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);
+  return dice;
 }
 
 }  // namespace patchlight

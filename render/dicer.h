@@ -32,6 +32,8 @@
 
 namespace patchlight {
 
+struct Scene;  // render/scene/scene.h
+
 struct DiceOptions {
   double shadingRate = 1.0;  ///< target (longest) micropolygon edge length, pixels
   /// Largest distance, in pixels, a micropolygon edge may stray from the projected surface
@@ -131,6 +133,16 @@ bool CullBound(const PatchScreenBound& bound, const Camera& camera, const DiceOp
 /// CullBound of BoundPatchOnScreen.
 bool CullPatch(const PatchSet& surface, int patch, const glm::dmat4& worldFromObject,
                const Camera& camera, const DiceOptions& options);
+
+/// The world-space box of every object's bounds (each non-empty box's 8 corners placed).
+Bounds3 SceneWorldBounds(const Scene& scene);
+
+/// The DiceOptions a render uses (Render's set-up; the tests derive theirs here too): the
+/// shading rate, a cull margin of the filter margin + 1 px, and a near limit of 1e-6 × the
+/// scene's scale (eye to `world`'s centre plus its diagonal), so that it means "at the eye",
+/// not a clipping plane.
+DiceOptions RenderDiceOptions(const Bounds3& world, const glm::dvec3& eye, double shadingRate,
+                              int filterMargin);
 
 /// Dices and projects one patch. Returns false (and leaves `out` empty) when it is culled: out
 /// of view, or trimmed away (its whole domain, grown by 1/16 against the keep-side band, lies

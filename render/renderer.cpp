@@ -109,20 +109,6 @@ bool Validate(const Scene& scene, const RenderOptions& o, std::string* error) {
   return ShadingModeSupported(o.mode, error) && AovsSupported(o, error);
 }
 
-Bounds3 WorldBounds(const Scene& scene) {
-  Bounds3 world;
-  for (const SceneObject& obj : scene.objects) {
-    const Bounds3 b = obj.surface->Bounds();
-    if (b.Empty()) continue;
-    for (int k = 0; k < 8; ++k) {
-      const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
-                         (k & 4) ? b.max.z : b.min.z);
-      world.Extend(glm::dvec3(obj.worldFromObject * glm::dvec4(q, 1.0)));
-    }
-  }
-  return world;
-}
-
 // Per-thread buffers, reused from tile to tile.
 struct TileWorkspace {
   TileSamples samples;
@@ -191,7 +177,7 @@ struct Setup {
 bool SetUp(const Scene& scene, const RenderOptions& options, Setup* s, std::string* error) {
   if (!FilterTable::Create(options.filter, options.filterWidth, &s->filter, error)) return false;
   const int width = options.width, height = options.height;
-  const Bounds3 bounds = WorldBounds(scene);
+  const Bounds3 bounds = SceneWorldBounds(scene);
   s->cameraDesc = scene.autoCamera ? FrameScene(scene, options) : scene.camera;
   s->camera.emplace(s->cameraDesc, width, height);
   s->lights = scene.lights;
@@ -200,12 +186,7 @@ bool SetUp(const Scene& scene, const RenderOptions& options, Setup* s, std::stri
 
   s->strata = std::max(1, int(std::lround(std::sqrt(double(options.samplesPerPixel)))));
   s->margin = s->filter.Margin();
-  s->dice.shadingRate = options.shadingRate;
-  s->dice.margin = s->margin + 1.0;
-  // The near limit scales with the scene so that it means "at the eye", not a clipping plane.
-  const double sceneScale =
-      glm::length(s->cameraDesc.eye - bounds.Center()) + glm::length(bounds.Diagonal());
-  s->dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);
+  s->dice = RenderDiceOptions(bounds, s->cameraDesc.eye, options.shadingRate, s->margin);
   s->nearDepth = float(s->dice.nearDepth);
   return true;
 }

@@ -69,25 +69,10 @@ Scene OneObject(std::shared_ptr<const PatchSet> surface, const CameraDesc& camer
   return scene;
 }
 
-// The DiceOptions Render derives from its options (renderer.cpp): the shading rate, a cull
-// margin of the filter margin + 1 px, and a near limit of 1e-6 × the scene's scale.
+// The DiceOptions Render derives from its options (dicer.h's RenderDiceOptions).
 DiceOptions RenderDiceOptions(const Scene& scene, const RenderOptions& opt, int filterMargin) {
-  Bounds3 world;
-  for (const SceneObject& obj : scene.objects) {
-    const Bounds3 b = obj.surface->Bounds();
-    for (int k = 0; k < 8; ++k) {
-      const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
-                         (k & 4) ? b.max.z : b.min.z);
-      world.Extend(glm::dvec3(obj.worldFromObject * glm::dvec4(q, 1.0)));
-    }
-  }
-  DiceOptions dice;
-  dice.shadingRate = opt.shadingRate;
-  dice.margin = filterMargin + 1.0;
-  const double scale =
-      glm::length(scene.camera.eye - world.Center()) + glm::length(world.Diagonal());
-  dice.nearDepth = 1e-6 * std::max(scale, 1e-12);
-  return dice;
+  return patchlight::RenderDiceOptions(SceneWorldBounds(scene), scene.camera.eye, opt.shadingRate,
+                                       filterMargin);
 }
 
 // Every object diced with `dice` (culled patches dropped, as Render does) and rasterized into

@@ -81,22 +81,9 @@ Image EagerUnculled(const Scene& scene, const RenderOptions& opt, int64_t* micro
     return image;
   }
   const Camera camera(scene.camera, opt.width, opt.height);
-  // Render's DiceOptions (renderer.cpp SetUp): its near limit scales with the scene.
-  Bounds3 world;
-  for (const SceneObject& obj : scene.objects) {
-    const Bounds3 b = obj.surface->Bounds();
-    for (int k = 0; k < 8; ++k) {
-      const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
-                         (k & 4) ? b.max.z : b.min.z);
-      world.Extend(glm::dvec3(obj.worldFromObject * glm::dvec4(q, 1.0)));
-    }
-  }
-  DiceOptions dice;
-  dice.shadingRate = opt.shadingRate;
-  dice.margin = filter.Margin() + 1.0;
-  dice.nearDepth = 1e-6 * std::max(glm::length(scene.camera.eye - world.Center()) +
-                                       glm::length(world.Diagonal()),
-                                   1e-12);
+  // Render's DiceOptions (dicer.h's RenderDiceOptions): its near limit scales with the scene.
+  DiceOptions dice = RenderDiceOptions(SceneWorldBounds(scene), scene.camera.eye, opt.shadingRate,
+                                       filter.Margin());
   dice.cull = false;
   std::vector<DicedPatch> diced;
   *micropolygons = 0;
