@@ -166,9 +166,13 @@ def case_frames(r, tmp):
 
 
 def case_threads(r, tmp):
-    # What the launcher gives each rank, seen by a child of its own.
-    probe = r.run([sys.executable, "-c", "import os; print(len(os.sched_getaffinity(0)))"], 2)
-    given = sorted(int(x) for x in probe.stdout.split())
+    # What the launcher gives each rank, seen by a child of its own. Each writes its own file:
+    # the launcher forwards the ranks' stdout unsynchronised, and two "1\n" came out as "11\n".
+    probe_dir = os.path.join(tmp, "cpus")
+    os.mkdir(probe_dir)
+    r.run([sys.executable, "-c", "import os, sys; open(os.path.join(sys.argv[1], str(os.getpid())),"
+           " 'w').write(str(len(os.sched_getaffinity(0))))", probe_dir], 2)
+    given = sorted(int(file_bytes(os.path.join(probe_dir, f))) for f in os.listdir(probe_dir))
     out = os.path.join(tmp, "threads.png")
     done = r.patchlight_run(["render"] + SCENE + ["-o", out], 2)
     got = sorted(int(l[2]) for l in rank_lines(done.stderr))
