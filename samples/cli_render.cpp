@@ -28,6 +28,7 @@
 #include "shading/materials.h"
 #include "surfaces/builtin_models.h"
 
+#include <tbb/global_control.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -306,6 +307,11 @@ int RunRender(const RenderArgs& args) {
   if (!file) return Fail(error);
   RenderSettings settings = file->settings;
   settings.Overlay(*commandLine);
+  // Loading runs in parallel too (a subdivision cage's pieces and Bfr surfaces): on no more
+  // threads than the render will use.
+  const tbb::global_control threadLimit(
+      tbb::global_control::max_allowed_parallelism,
+      std::size_t(settings.threads.value_or(0) > 0 ? *settings.threads : AllowedCores()));
 
   // 2. The models, once for every frame; CAD files with coloured faces become one object per
   // colour (samples/cli_cad_colors.h).

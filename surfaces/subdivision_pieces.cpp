@@ -8,6 +8,9 @@
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/ptexIndices.h>
 
+#include <tbb/parallel_for.h>
+
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -126,20 +129,20 @@ SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
   }
   // The faces in batches, each refined by its own refiner: a refiner of the whole car at
   // level 6 would hold ~60 MB while the pieces are built; a batch's, a tenth of that. The
-  // batches are independent (each writes its own part and its own faces' entries) but are
-  // built one after the other: in parallel (tbb::parallel_for) the car's peak memory grew by
-  // 7 MB (the worker threads' malloc arenas keep their batches' transient refiners) for no
-  // wall time measurable on a busy 2-core machine.
+  // batches are independent (each writes its own part and its own faces' entries) and built in
+  // parallel: on 2 cores the car's whole render takes ~14% less wall time, and its peak memory
+  // grows by ~8 MB (105 → 113 MB; the worker threads' malloc arenas keep their batches'
+  // transient refiners).
   const int numParts = static_cast<int>((quads.size() + kFacesPerBatch - 1) / kFacesPerBatch);
   parts_.resize(numParts);
   std::vector<char> unsupported(facePtex_.size(), 0);
-  for (int index = 0; index < numParts; ++index) {
+  tbb::parallel_for(0, numParts, [&](int index) {
     const std::size_t first = std::size_t(index) * kFacesPerBatch;
     const std::size_t count = std::min<std::size_t>(kFacesPerBatch, quads.size() - first);
     const std::unique_ptr<Far::TopologyRefiner> refiner = makeRefiner();
     BuildPart(*refiner, index, std::span(quads).subspan(first, count), options, positions,
               unsupported);
-  }
+  });
   for (int f = 0; f < static_cast<int>(facePtex_.size()); ++f)
     if (facePtex_[f] >= 0 && (unsupported[f] || facePieces_[f].empty())) Drop(f);
 }
@@ -407,58 +410,95 @@ void SubdivisionPieces::EvaluateBSpline(const Part& part,
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
 }
 
-void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
-                                 double scale, double lengthScale, std::span<SurfaceSample> out,
-                                 std::span<SecondDerivatives> second) const {
+// The piece of each point, remembered from the point before: a batch of samples mostly lies
+// in one piece. The test is FindPatch's own: its quadtree sends a coordinate equal to a median
+// to the upper half, so a piece holds [lo, hi) in u and v, and hi = 1 holds 1 too. Every bound
+// is a dyadic fraction and FindPatch's subtractions of medians are exact, so the answer is the
+// quadtree's in every case.
+class SubdivisionPieces::PieceFinder {
+ public:
+  PieceFinder(const Part& part, int ptexFace) : part_(part), ptexFace_(ptexFace) {}
+  const Far::PatchTable::PatchHandle* Find(glm::dvec2 uv) {
+    if (!Holds(uv)) {
+      last_ = part_.map->FindPatch(ptexFace_, uv.x, uv.y);
+      assert(last_ != nullptr);  // the pieces of a covered face tile it (checked when built)
+      const Far::PatchParam param = part_.table->GetPatchParam(*last_);
+      const double fraction = param.GetParamFraction();
+      lo_ = glm::dvec2(param.GetU(), param.GetV()) * fraction;
+      hi_ = lo_ + fraction;
+    }
+    return last_;
+  }
+  /// True when the piece Find returned last holds uv as well.
+  bool Holds(glm::dvec2 uv) const {
+    return last_ != nullptr && Inside(uv.x, lo_.x, hi_.x) && Inside(uv.y, lo_.y, hi_.y);
+  }
+
+ private:
+  static bool Inside(double x, double lo, double hi) { return x >= lo && (x < hi || hi == 1.0); }
+  const Part& part_;
+  const int ptexFace_;
+  const Far::PatchTable::PatchHandle* last_ = nullptr;
+  glm::dvec2 lo_{0.0}, hi_{0.0};
+};
+
+template <class Single, class Group>
+void SubdivisionPieces::VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
+                                    double scale, const Single& single, const Group& group) const {
   assert(Covers(face));
-  assert(out.size() == st.size() && (second.empty() || second.size() == st.size()));
-  const int ptexFace = facePtex_[face];
   const Part& part = parts_[facePart_[face]];
-  // Gregory and deep regular pieces evaluate point by point as they are found; points in
+  PieceFinder finder(part, facePtex_[face]);
+  if (st.empty()) return;
+  thread_local std::vector<int> bezierPoint, bezierRank, order, count, groupPoint;
+  thread_local std::vector<glm::dvec2> faceUv, local, groupUv;
+  thread_local std::vector<const Far::PatchTable::PatchHandle*> bezierHandle;
+  // The face's (u,v) of every point, and their bounding box.
+  faceUv.resize(st.size());
+  glm::dvec2 lo(1.0), hi(0.0);
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    faceUv[k] = ClampUnit(origin + scale * ClampUnit(st[k]));
+    lo = glm::min(lo, faceUv[k]);
+    hi = glm::max(hi, faceUv[k]);
+  }
+  // The piece's own (s,t): the face's (u,v) normalized into it, exactly (powers of two), and
+  // d/dst = scale·2^depth·d/dpiece.
+  const auto wholeBatch = [&](const Far::PatchTable::PatchHandle& h, std::vector<glm::dvec2>& uv) {
+    const Far::PatchParam param = part.table->GetPatchParam(h);
+    for (glm::dvec2& p : uv) param.Normalize(p.x, p.y);
+    group(part.bezier[part.pieces[h.patchIndex].bezier], std::span(uv), std::span<const int>(),
+          scale / param.GetParamFraction());
+  };
+  // A piece holds the box (pieces are boxes), so every point: most batches, one Bézier piece.
+  const Far::PatchTable::PatchHandle* first = finder.Find(lo);
+  if (finder.Holds(hi) && part.pieces[first->patchIndex].bezier >= 0) {
+    wholeBatch(*first, faceUv);
+    return;
+  }
+  // Else Gregory and deep regular pieces evaluate point by point as they are found; points in
   // Bézier pieces are collected, grouped by piece (a counting sort over the face's few Bézier
   // pieces) and evaluated a batch per piece.
-  thread_local std::vector<int> bezierPoint, bezierRank, order, count;
-  thread_local std::vector<glm::dvec2> local;
-  thread_local std::vector<SurfaceSample> batch;
-  thread_local std::vector<SecondDerivatives> batch2;
-  thread_local std::vector<const Far::PatchTable::PatchHandle*> bezierHandle;
-  thread_local std::vector<glm::dvec2> groupUv;
   bezierPoint.clear();
   bezierHandle.clear();
   bezierRank.clear();
   local.clear();
   for (std::size_t k = 0; k < st.size(); ++k) {
-    const glm::dvec2 s = ClampUnit(st[k]);
-    const glm::dvec2 uv = ClampUnit(origin + scale * s);
-    const Far::PatchTable::PatchHandle* h = part.map->FindPatch(ptexFace, uv.x, uv.y);
-    assert(h != nullptr);  // the pieces of a covered face tile it (checked when built)
+    const glm::dvec2 uv = faceUv[k];
+    const Far::PatchTable::PatchHandle* h = finder.Find(uv);
     const Piece& piece = part.pieces[h->patchIndex];
-    SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
     if (piece.bezier >= 0) {
       bezierPoint.push_back(static_cast<int>(k));
       bezierRank.push_back(piece.rank);
       bezierHandle.push_back(h);
       local.push_back(uv);
-    } else if (piece.gregory >= 0) {
-      EvaluateGregory(part, *h, piece.gregory, uv, s, scale, lengthScale, out[k], d2);
     } else {
-      EvaluateBSpline(part, *h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
+      single(k, part, *h, piece, uv, ClampUnit(st[k]));
     }
   }
   const std::size_t m = bezierPoint.size();
   if (m == 0) return;
   if (m == st.size() && std::all_of(bezierRank.begin(), bezierRank.end(),
                                     [&](int r) { return r == bezierRank[0]; })) {
-    // One Bézier piece takes every point: straight into `out`, no grouping or copies.
-    const Far::PatchParam param = part.table->GetPatchParam(*bezierHandle[0]);
-    const double d1 = scale / param.GetParamFraction();
-    for (glm::dvec2& uv : local) param.Normalize(uv.x, uv.y);
-    part.bezier[part.pieces[bezierHandle[0]->patchIndex].bezier].Evaluate(local, out, second);
-    if (d1 != 1.0) {
-      for (SurfaceSample& o : out) o.dPdu *= d1, o.dPdv *= d1;
-      for (SecondDerivatives& d2 : second)
-        d2.d2Pduu *= d1 * d1, d2.d2Pduv *= d1 * d1, d2.d2Pdvv *= d1 * d1;
-    }
+    wholeBatch(*bezierHandle[0], local);  // one Bézier piece takes every point after all
     return;
   }
   const int ranks = faceBezierPieces_[face];
@@ -468,43 +508,91 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
   order.resize(m);
   for (std::size_t j = 0; j < m; ++j) order[count[bezierRank[j]]++] = static_cast<int>(j);
   // count[r] is now the end of group r (and the start of group r + 1).
-  batch.resize(m);
-  batch2.resize(second.empty() ? 0 : m);
   for (std::size_t begin = 0; begin < m;) {
-    const int rank = bezierRank[order[begin]];
-    const std::size_t end = static_cast<std::size_t>(count[rank]);
+    const std::size_t end = static_cast<std::size_t>(count[bezierRank[order[begin]]]);
     const Far::PatchTable::PatchHandle* h = bezierHandle[order[begin]];
     const Far::PatchParam param = part.table->GetPatchParam(*h);
-    const BezierPatch& bezier = part.bezier[part.pieces[h->patchIndex].bezier];
-    // The piece's own (s,t): the face's (u,v) normalized into it, exactly (powers of two).
-    const double d1 = scale / param.GetParamFraction();  // d/dst = scale·2^depth·d/dpiece
-    const std::size_t n = end - begin;
-    groupUv.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      double u = local[order[begin + j]].x, v = local[order[begin + j]].y;
-      param.Normalize(u, v);
-      groupUv[j] = {u, v};
+    groupUv.resize(end - begin);
+    groupPoint.resize(end - begin);
+    for (std::size_t j = begin; j < end; ++j) {
+      groupUv[j - begin] = local[order[j]];
+      param.Normalize(groupUv[j - begin].x, groupUv[j - begin].y);
+      groupPoint[j - begin] = bezierPoint[order[j]];
     }
-    const std::span<SurfaceSample> outs = std::span(batch).subspan(begin, n);
-    const std::span<SecondDerivatives> outs2 =
-        second.empty() ? std::span<SecondDerivatives>() : std::span(batch2).subspan(begin, n);
-    bezier.Evaluate(groupUv, outs, outs2);
+    group(part.bezier[part.pieces[h->patchIndex].bezier], std::span(groupUv),
+          std::span<const int>(groupPoint), scale / param.GetParamFraction());
+    begin = end;
+  }
+}
+
+void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
+                                 double scale, double lengthScale, std::span<SurfaceSample> out,
+                                 std::span<SecondDerivatives> second) const {
+  assert(out.size() == st.size() && (second.empty() || second.size() == st.size()));
+  thread_local std::vector<SurfaceSample> batch;
+  thread_local std::vector<SecondDerivatives> batch2;
+  const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
+                          const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
+    SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
+    if (piece.gregory >= 0)
+      EvaluateGregory(part, h, piece.gregory, uv, s, scale, lengthScale, out[k], d2);
+    else
+      EvaluateBSpline(part, h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
+  };
+  const auto group = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv,
+                         std::span<const int> points, double d1) {
+    const std::size_t n = uv.size();
+    // Every point (points empty): straight into `out`; else through a batch.
+    const bool all = points.empty();
+    if (!all) {
+      batch.resize(n);
+      batch2.resize(second.empty() ? 0 : n);
+    }
+    const std::span<SurfaceSample> outs = all ? out : std::span(batch);
+    const std::span<SecondDerivatives> outs2 = all ? second : std::span(batch2);
+    bezier.Evaluate(uv, outs, outs2);
     for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t k = bezierPoint[order[begin + j]];
-      SurfaceSample& o = out[k];
-      o = outs[j];
+      SurfaceSample& o = all ? out[j] : (out[points[j]] = outs[j]);
       o.dPdu *= d1;
       o.dPdv *= d1;
       if (!second.empty()) {
-        SecondDerivatives& d2 = second[k];
-        d2 = outs2[j];
+        SecondDerivatives& d2 = all ? second[j] : (second[points[j]] = outs2[j]);
         d2.d2Pduu *= d1 * d1;
         d2.d2Pduv *= d1 * d1;
         d2.d2Pdvv *= d1 * d1;
       }
     }
-    begin = end;
-  }
+  };
+  VisitPieces(face, st, origin, scale, single, group);
+}
+
+void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
+                                     double scale, double lengthScale, double* rows,
+                                     std::size_t stride) const {
+  thread_local std::vector<double> batch;
+  const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
+                          const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
+    SurfaceSample o;
+    if (piece.gregory >= 0)
+      EvaluateGregory(part, h, piece.gregory, uv, s, scale, lengthScale, o, nullptr);
+    else
+      EvaluateBSpline(part, h, piece.boundary, uv, s, scale, lengthScale, o, nullptr);
+    WriteSampleRows(o, rows + k, stride);
+  };
+  // P, N and normalDefined do not depend on the scale of the derivatives.
+  const auto group = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv,
+                         std::span<const int> points, double) {
+    if (points.empty()) {
+      bezier.EvaluateRows(uv, rows, stride);
+      return;
+    }
+    const std::size_t n = uv.size();
+    batch.resize(kSampleRows * n);
+    bezier.EvaluateRows(uv, batch.data(), n);
+    for (int c = 0; c < kSampleRows; ++c)
+      for (std::size_t j = 0; j < n; ++j) rows[c * stride + points[j]] = batch[c * n + j];
+  };
+  VisitPieces(face, st, origin, scale, single, group);
 }
 
 std::size_t SubdivisionPieces::MemoryBytes() const {

@@ -88,6 +88,11 @@ class SubdivisionPieces {
                 double lengthScale, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second) const;
 
+  /// Evaluate's P, N and normalDefined as rows, the layout of PatchSet::EvaluateRows (the same
+  /// values bit for bit; Bézier pieces write them straight from the vector kernels).
+  void EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
+                    double lengthScale, double* rows, std::size_t stride) const;
+
   /// Bytes kept for evaluation (the patch table's parameters and the pieces' points).
   std::size_t MemoryBytes() const;
 
@@ -113,6 +118,14 @@ class SubdivisionPieces {
   void BuildPart(OpenSubdiv::Far::TopologyRefiner& refiner, int partIndex,
                  std::span<const int> faces, const SubdivisionOptions& options,
                  std::span<const glm::dvec3> positions, std::vector<char>& unsupported);
+  class PieceFinder;
+  // Finds the piece of each point (clamped as Evaluate says): single(k, part, handle, piece,
+  // uv, st) for a point k in a Gregory or deep piece, group(bezier, pieceUv, points, d1) for
+  // the points of one Bézier piece, at its own (s,t), with d/dst = d1·d/ds; `points` names
+  // them, or is empty when the group is every point in order.
+  template <class Single, class Group>
+  void VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
+                   const Single& single, const Group& group) const;
   void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;

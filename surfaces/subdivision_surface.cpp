@@ -4,6 +4,8 @@
 #include "surfaces/normal.h"
 #include "surfaces/subdivision_pieces.h"
 
+#include <tbb/parallel_for.h>
+
 #include <opensubdiv/bfr/limits.h>
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
 #include <opensubdiv/bfr/surface.h>
@@ -236,6 +238,13 @@ struct FaceRecord {
 
 namespace {
 
+// Where a patch of a pieces face starts in the face's (u,v): its quadrant's corner (the
+// quadrant is (u,v) = corner + ½(s,t)), or the origin for a whole face.
+glm::dvec2 QuadrantOrigin(const FaceRecord& rec, SubdivisionPatchFace pf) {
+  return rec.quadrants ? glm::dvec2(kQuadrantOrigin[pf.subFace][0], kQuadrantOrigin[pf.subFace][1])
+                       : glm::dvec2(0.0);
+}
+
 // True when quad `f` is a uniform bicubic B-spline patch of its 16-point 1-ring, untouched by
 // any rule but the smooth interior one: its four vertices interior and manifold, of valence 4,
 // with no sharpness of their own and none on any incident edge, and every face around them a
@@ -304,69 +313,90 @@ std::optional<BezierPatch> RegularFaceAsBezier(const BfrSurface& surface, const 
 
 // Bfr surfaces, built once per face so evaluation never touches the factory or its cache
 // (the default cache is not thread-safe); each face's patch points are appended to
-// `patchPoints`. The factory is dropped at the end; a Bfr::Surface keeps what it needs
-// (irregular patch trees are shared by reference count). Counts the irregular faces. A face
-// that `pieces` cover is checked against its Bfr surface (at every piece if `everyPiece`)
-// and, if they agree, keeps neither the surface nor its points. Those surfaces come from a
-// factory replaced every 256 such faces, so its cache of patch trees stays small next to the
-// pieces (on the car: 9 MB less peak memory than one cache, and the same CPU time; without a
-// cache the trees of similar faces are rebuilt, +35 ms).
+// `patchPoints`. A Bfr::Surface keeps what it needs of its factory (irregular patch trees are
+// shared by reference count). Counts the irregular faces. A face that `pieces` cover is checked
+// against its Bfr surface (at every piece if `everyPiece`) and, if they agree, keeps neither
+// the surface nor its points. The faces go in blocks, in parallel, each block with its own
+// factory, so a factory's cache of patch trees stays small next to the pieces (one cache for
+// the car's covered faces kept 9 MB more at the peak; without a cache the trees of similar
+// faces are rebuilt, +35 ms); the blocks' points are joined in face order, as one pass would
+// append them.
 void BuildFaceSurfaces(const Far::TopologyRefiner& refiner, const ObjCage& cage,
                        const SubdivisionOptions& options, SubdivisionPieces* pieces,
                        bool everyPiece, std::vector<FaceRecord>& faces,
                        std::vector<double>& patchPoints, SubdivisionInfo& info) {
+  constexpr int kFacesPerBlock = 256;
   Bfr::RefinerSurfaceFactory<>::Options factoryOptions;
   factoryOptions.SetApproxLevelSmooth(options.approxLevelSmooth);
   factoryOptions.SetApproxLevelSharp(options.approxLevelSharp);
-  Bfr::RefinerSurfaceFactory<> factory(refiner, factoryOptions);
-  std::optional<Bfr::RefinerSurfaceFactory<>> piecesFactory;
-  int numCovered = 0;
 
   std::vector<double> meshPoints;
   meshPoints.reserve(3 * cage.positions.size());
   for (const glm::dvec3& p : cage.positions) meshPoints.insert(meshPoints.end(), {p.x, p.y, p.z});
 
   faces.resize(cage.NumFaces());
-  for (int f = 0; f < cage.NumFaces(); ++f) {
-    FaceRecord& rec = faces[f];
-    const bool covered = pieces != nullptr && pieces->Covers(f);
-    if (covered && numCovered++ % 256 == 0) piecesFactory.emplace(refiner, factoryOptions);
-    if (!(covered ? *piecesFactory : factory).InitVertexSurface(f, &rec.surface))
-      continue;  // a hole, or no limit surface
-    const int numPoints = rec.surface.GetNumPatchPoints();
-    rec.pointOffset = patchPoints.size();
-    patchPoints.resize(rec.pointOffset + 3 * static_cast<std::size_t>(numPoints));
-    double* points = patchPoints.data() + rec.pointOffset;
-    rec.surface.PreparePatchPoints(meshPoints.data(), BfrSurface::PointDescriptor(3), points,
-                                   BfrSurface::PointDescriptor(3));
-    for (int k = 0; k < numPoints; ++k)
-      rec.bounds.Extend(glm::dvec3(points[3 * k], points[3 * k + 1], points[3 * k + 2]));
-    const double diagonal = glm::length(rec.bounds.Diagonal());
-    rec.lengthScale = diagonal > 0.0 && std::isfinite(diagonal) ? diagonal : 1.0;
-    const Bfr::Parameterization param = rec.surface.GetParameterization();
-    rec.numPatches = param.HasSubFaces() ? param.GetFaceSize() : 1;
-    if (!rec.surface.IsRegular()) ++info.irregularFaces;
-    // Regular interior Catmull-Clark faces evaluate as bicubic Bézier patches, through the
-    // vector kernels; for a regular face Bfr's patch points are its control points.
-    if (options.regularFacesAsBezier && options.scheme == SubdivisionScheme::Catmark &&
-        rec.surface.IsRegular() && RegularInteriorFace(refiner.GetLevel(0), f)) {
-      if (std::optional<BezierPatch> b = RegularFaceAsBezier(rec.surface, points, rec.lengthScale))
-        rec.bezier.push_back(std::move(*b));
+  struct Block {
+    std::vector<double> points;  // the patch points its faces keep, in face order
+    SubdivisionInfo counts;      // irregular faces and pieces
+  };
+  std::vector<Block> blocks((cage.NumFaces() + kFacesPerBlock - 1) / kFacesPerBlock);
+  tbb::parallel_for(0, static_cast<int>(blocks.size()), [&](int index) {
+    Block& block = blocks[index];
+    Bfr::RefinerSurfaceFactory<> factory(refiner, factoryOptions);
+    const int end = std::min(cage.NumFaces(), (index + 1) * kFacesPerBlock);
+    for (int f = index * kFacesPerBlock; f < end; ++f) {
+      FaceRecord& rec = faces[f];
+      if (!factory.InitVertexSurface(f, &rec.surface)) continue;  // a hole, or no limit surface
+      const int numPoints = rec.surface.GetNumPatchPoints();
+      rec.pointOffset = block.points.size();
+      block.points.resize(rec.pointOffset + 3 * static_cast<std::size_t>(numPoints));
+      double* points = block.points.data() + rec.pointOffset;
+      rec.surface.PreparePatchPoints(meshPoints.data(), BfrSurface::PointDescriptor(3), points,
+                                     BfrSurface::PointDescriptor(3));
+      for (int k = 0; k < numPoints; ++k)
+        rec.bounds.Extend(glm::dvec3(points[3 * k], points[3 * k + 1], points[3 * k + 2]));
+      const double diagonal = glm::length(rec.bounds.Diagonal());
+      rec.lengthScale = diagonal > 0.0 && std::isfinite(diagonal) ? diagonal : 1.0;
+      const Bfr::Parameterization param = rec.surface.GetParameterization();
+      rec.numPatches = param.HasSubFaces() ? param.GetFaceSize() : 1;
+      if (!rec.surface.IsRegular()) ++block.counts.irregularFaces;
+      // Regular interior Catmull-Clark faces evaluate as bicubic Bézier patches, through the
+      // vector kernels; for a regular face Bfr's patch points are its control points.
+      if (options.regularFacesAsBezier && options.scheme == SubdivisionScheme::Catmark &&
+          rec.surface.IsRegular() && RegularInteriorFace(refiner.GetLevel(0), f)) {
+        if (std::optional<BezierPatch> b =
+                RegularFaceAsBezier(rec.surface, points, rec.lengthScale))
+          rec.bezier.push_back(std::move(*b));
+      }
+      if (pieces == nullptr || !pieces->Covers(f)) continue;
+      if (!pieces->AgreesWithBfr(f, rec.surface, points, rec.lengthScale, everyPiece)) {
+        pieces->Drop(f);
+        ++block.counts.piecesRejected;
+        continue;
+      }
+      rec.pieces = true;
+      ++block.counts.pieceFaces;
+      block.counts.bezierPieces += pieces->NumBezierPieces(f);
+      block.counts.bsplinePieces += pieces->NumBSplinePieces(f);
+      block.counts.gregoryPieces += pieces->NumGregoryPieces(f);
+      rec.surface.Clear();
+      block.points.resize(rec.pointOffset);  // its points were the last ones appended
+      rec.pointOffset = 0;
     }
-    if (!covered) continue;
-    if (!pieces->AgreesWithBfr(f, rec.surface, points, rec.lengthScale, everyPiece)) {
-      pieces->Drop(f);
-      ++info.piecesRejected;
-      continue;
-    }
-    rec.pieces = true;
-    ++info.pieceFaces;
-    info.bezierPieces += pieces->NumBezierPieces(f);
-    info.bsplinePieces += pieces->NumBSplinePieces(f);
-    info.gregoryPieces += pieces->NumGregoryPieces(f);
-    rec.surface.Clear();
-    patchPoints.resize(rec.pointOffset);  // its points were the last ones appended
-    rec.pointOffset = 0;
+  });
+  for (std::size_t index = 0; index < blocks.size(); ++index) {
+    const Block& block = blocks[index];
+    const std::size_t base = patchPoints.size();
+    const int end = std::min(cage.NumFaces(), static_cast<int>(index + 1) * kFacesPerBlock);
+    for (int f = static_cast<int>(index) * kFacesPerBlock; f < end; ++f)
+      if (faces[f].surface.IsValid()) faces[f].pointOffset += base;
+    patchPoints.insert(patchPoints.end(), block.points.begin(), block.points.end());
+    info.irregularFaces += block.counts.irregularFaces;
+    info.piecesRejected += block.counts.piecesRejected;
+    info.pieceFaces += block.counts.pieceFaces;
+    info.bezierPieces += block.counts.bezierPieces;
+    info.bsplinePieces += block.counts.bsplinePieces;
+    info.gregoryPieces += block.counts.gregoryPieces;
   }
 }
 
@@ -600,16 +630,28 @@ void SubdivisionSurface::Evaluate(int patch, std::span<const glm::dvec2> uv,
     return;
   }
   if (rec.pieces) {  // Far's pieces; quadrant k is (u,v) = its corner + ½(s,t)
-    const glm::dvec2 origin =
-        rec.quadrants ? glm::dvec2(kQuadrantOrigin[pf.subFace][0], kQuadrantOrigin[pf.subFace][1])
-                      : glm::dvec2(0.0);
-    impl_->pieces->Evaluate(pf.face, uv, origin, rec.quadrants ? 0.5 : 1.0, rec.lengthScale, out,
-                            second);
+    impl_->pieces->Evaluate(pf.face, uv, QuadrantOrigin(rec, pf), rec.quadrants ? 0.5 : 1.0,
+                            rec.lengthScale, out, second);
     return;
   }
   for (std::size_t k = 0; k < uv.size(); ++k) {
     impl_->EvaluatePoint(rec, pf.subFace, ClampToDomain(uv[k], impl_->domain), out[k],
                          second.empty() ? nullptr : &second[k]);
+  }
+}
+
+void SubdivisionSurface::EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+                                      std::size_t stride) const {
+  assert(patch >= 0 && patch < NumPatches());
+  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
+  const FaceRecord& rec = impl_->faces[pf.face];
+  if (!rec.bezier.empty()) {
+    rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].EvaluateRows(uv, rows, stride);
+  } else if (rec.pieces) {
+    impl_->pieces->EvaluateRows(pf.face, uv, QuadrantOrigin(rec, pf), rec.quadrants ? 0.5 : 1.0,
+                                rec.lengthScale, rows, stride);
+  } else {
+    PatchSet::EvaluateRows(patch, uv, rows, stride);
   }
 }
 

@@ -140,6 +140,9 @@ class SubdivisionSurface final : public PatchSet {
   PatchDomain Domain(int patch) const override;
   void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const override;
+  /// Evaluate's rows: regular faces and Far's Bézier pieces write them from the vector kernels.
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+                    std::size_t stride) const override;
   /// The bounds of all Bfr patch points of the patch's face (a convex hull that contains it).
   Bounds3 PatchBounds(int patch) const override;
 

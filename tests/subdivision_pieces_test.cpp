@@ -8,6 +8,7 @@
 #include "tests/subdiv_test_data.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -146,6 +148,92 @@ TEST(SubdivisionPiecesTest, PiecesAgreeWithBfr) {
       "d2P %.2g\n",
       maxP, maxD, maxN, maxD2);
   std::printf("largest normal difference: %s\n", maxNWhere.c_str());
+}
+
+// Points that exercise how a batch finds its pieces: TestPoints, every multiple of 1/16 on
+// a line through the patch (on the edges of pieces down to depth 4), and clusters of points
+// inside small boxes, some lying in one piece, some straddling piece edges at ½ and ¼.
+std::vector<glm::dvec2> BatchPoints() {
+  std::vector<glm::dvec2> uv = TestPoints();
+  for (int k = 0; k <= 16; ++k) uv.push_back({k / 16.0, 1.0 - k / 16.0});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (glm::dvec2 corner : {glm::dvec2(0.3, 0.6), glm::dvec2(0.49, 0.49), glm::dvec2(0.24, 0.74),
+                            glm::dvec2(0.999, 0.0), glm::dvec2(0.0, 0.9999)})
+    for (int k = 0; k < 12; ++k) uv.push_back(corner + 0.02 * glm::dvec2(unit(rng), unit(rng)));
+  return uv;
+}
+
+bool SameBits(const SurfaceSample& a, const SurfaceSample& b) {
+  return a.P == b.P && a.dPdu == b.dPdu && a.dPdv == b.dPdv && a.N == b.N &&
+         a.normalDefined == b.normalDefined;
+}
+
+TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
+  // A batch remembers the piece of the point before and tests the batch's bounding box
+  // against one piece (subdivision_pieces.cpp: PieceFinder); the answers must be FindPatch's
+  // for every point, so a batch gives what each of its points gives alone, bit for bit. The
+  // rows (EvaluateRows, what per-sample lighting reads) carry Evaluate's P, N and
+  // normalDefined exactly. Whole batches, the box's points alone, and single points.
+  const std::vector<glm::dvec2> uv = BatchPoints();
+  constexpr std::size_t kBox = 12;  // the last 5·12 points are the boxes
+  for (const std::string& name : kCatmarkShapes) {
+    auto fast = Build(LoadCage(name), true);
+    ASSERT_TRUE(fast) << name;
+    std::vector<SurfaceSample> batch(uv.size()), one(1);
+    std::vector<double> rows(kSampleRows * uv.size());
+    for (int patch = 0; patch < fast->NumPatches(); ++patch) {
+      fast->Evaluate(patch, uv, batch);
+      fast->EvaluateRows(patch, uv, rows.data(), uv.size());
+      for (std::size_t k = 0; k < uv.size(); ++k) {
+        fast->Evaluate(patch, std::span(uv).subspan(k, 1), one);
+        const std::string where =
+            name + " patch " + std::to_string(patch) + " point " + std::to_string(k);
+        ASSERT_TRUE(SameBits(batch[k], one[0])) << where;
+        double alone[kSampleRows];
+        WriteSampleRows(one[0], alone, 1);
+        for (int c = 0; c < kSampleRows; ++c)
+          ASSERT_EQ(rows[c * uv.size() + k], alone[c]) << where << " row " << c;
+      }
+      for (std::size_t first = uv.size() - 5 * kBox; first < uv.size(); first += kBox) {
+        std::vector<SurfaceSample> box(kBox);
+        fast->Evaluate(patch, std::span(uv).subspan(first, kBox), box);
+        for (std::size_t k = 0; k < kBox; ++k)
+          ASSERT_TRUE(SameBits(box[k], batch[first + k])) << name << " patch " << patch;
+      }
+    }
+  }
+}
+
+TEST(SubdivisionPiecesTest, BuildIsTheSameOnAnyNumberOfThreads) {
+  // The pieces' batches and the Bfr surfaces' blocks are built in parallel; the surface must
+  // not depend on how many threads built it: the same counts and the same bits everywhere.
+  const ObjCage car = LoadCage("catmark_car");
+  std::unique_ptr<SubdivisionSurface> serial;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    serial = Build(car, true);
+  }
+  const std::unique_ptr<SubdivisionSurface> parallel = Build(car, true);
+  ASSERT_TRUE(serial && parallel);
+  const SubdivisionInfo a = serial->Info(), b = parallel->Info();
+  EXPECT_EQ(a.pieceFaces, b.pieceFaces);
+  EXPECT_EQ(a.bezierPieces, b.bezierPieces);
+  EXPECT_EQ(a.bsplinePieces, b.bsplinePieces);
+  EXPECT_EQ(a.gregoryPieces, b.gregoryPieces);
+  EXPECT_EQ(a.irregularFaces, b.irregularFaces);
+  EXPECT_EQ(a.memoryBytes, b.memoryBytes);
+  ASSERT_EQ(serial->NumPatches(), parallel->NumPatches());
+  const std::vector<glm::dvec2> uv = TestPoints();
+  std::vector<SurfaceSample> x(uv.size()), y(uv.size());
+  for (int patch = 0; patch < serial->NumPatches(); ++patch) {
+    serial->Evaluate(patch, uv, x);
+    parallel->Evaluate(patch, uv, y);
+    for (std::size_t k = 0; k < uv.size(); ++k)
+      ASSERT_TRUE(SameBits(x[k], y[k])) << "patch " << patch << " point " << k;
+    EXPECT_EQ(serial->PatchBounds(patch).min, parallel->PatchBounds(patch).min);
+    EXPECT_EQ(serial->PatchBounds(patch).max, parallel->PatchBounds(patch).max);
+  }
 }
 
 TEST(SubdivisionPiecesTest, CarImageMatchesBfr) {
