@@ -384,12 +384,15 @@ void NormalizeDepth(float minDepth, float maxDepth, Image* image) {
 RenderResult Render(const Scene& scene, const RenderOptions& options, std::string* error) {
   const Clock::time_point tStart = Clock::now();
   if (!Validate(scene, options, error)) return RenderResult{};
+  // Every parallel step on options.threads, the framing's evaluation in SetUp too.
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   Setup setup;
-  if (!SetUp(scene, options, &setup, error)) return RenderResult{};
+  bool setUp = false;
+  arena.execute([&] { setUp = SetUp(scene, options, &setup, error); });
+  if (!setUp) return RenderResult{};
 
   RenderResult result;
   RenderStats& stats = result.stats;
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   stats.threads = arena.max_concurrency();
   stats.samplesPerPixel = setup.strata * setup.strata;
 

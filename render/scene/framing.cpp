@@ -3,11 +3,15 @@
 
 #include "render/camera.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -73,15 +77,22 @@ std::vector<glm::dvec3> SurfacePoints(const PatchSet& surface) {
   std::vector<glm::dvec2> triangleUV;
   for (const glm::dvec2& p : uv)
     if (p.x + p.y <= 1.0) triangleUV.push_back(p);
-  std::vector<SurfaceSample> samples(uv.size());
-  std::vector<glm::dvec3> points;
-  for (int patch = 0; patch < surface.NumPatches(); ++patch) {
-    std::span<const glm::dvec2> at =
-        surface.Domain(patch) == PatchDomain::Triangle ? triangleUV : uv;
-    std::span<SurfaceSample> out(samples.data(), at.size());
-    surface.Evaluate(patch, at, out);
-    for (const SurfaceSample& s : out) points.push_back(s.P);
-  }
+  // Patch by patch in order, the patches in parallel (a cage's 1575 faces take ~10 ms).
+  const int patches = surface.NumPatches();
+  const auto at = [&](int patch) -> std::span<const glm::dvec2> {
+    return surface.Domain(patch) == PatchDomain::Triangle ? triangleUV : uv;
+  };
+  std::vector<size_t> first(size_t(patches) + 1, 0);
+  for (int patch = 0; patch < patches; ++patch) first[patch + 1] = first[patch] + at(patch).size();
+  std::vector<glm::dvec3> points(first.back());
+  tbb::parallel_for(tbb::blocked_range<int>(0, patches, 16), [&](const auto& range) {
+    std::vector<SurfaceSample> samples(uv.size());
+    for (int patch = range.begin(); patch != range.end(); ++patch) {
+      std::span<SurfaceSample> out(samples.data(), at(patch).size());
+      surface.Evaluate(patch, at(patch), out);
+      for (size_t k = 0; k < out.size(); ++k) points[first[patch] + k] = out[k].P;
+    }
+  });
   return points;
 }
 
