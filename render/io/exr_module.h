@@ -23,7 +23,7 @@
 namespace patchlight {
 
 /// Bumped whenever ExrModule or the types it passes change.
-inline constexpr int kExrModuleVersion = 1;
+inline constexpr int kExrModuleVersion = 2;
 /// The module's file name.
 inline constexpr const char* kExrModuleFile = "patchlight_exr.so";
 /// Its one exported symbol: extern "C" ExrModule* patchlight_exr_module(int* version).
@@ -40,10 +40,11 @@ class ExrModule {
   /// window, Software, comments (ImageDescription), capDate (the reproducible DateTime of
   /// image_io.h) and the typed attributes; the same header OpenImageIO's EXR writer gave these
   /// images, so OpenImageIO reads the same pixels, channels, windows and attributes back
-  /// (tests/exr_writer_test.cpp). Writes `path` itself (the caller writes a temporary and
-  /// renames it). False with a one-line *error on failure; never throws.
+  /// (tests/exr_writer_test.cpp). `threads` (≥ 1) compress the blocks, the calling thread
+  /// writes them in order: the same bytes for any number. Writes `path` itself (the caller
+  /// writes a temporary and renames it). False with a one-line *error on failure; never throws.
   virtual bool Write(const std::string& path, const Image& image, const ImageMetadata& metadata,
-                     std::string* error) const = 0;
+                     int threads, std::string* error) const = 0;
 
  protected:
   ~ExrModule() = default;  // owned by the module: never deleted through this interface

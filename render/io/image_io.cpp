@@ -9,6 +9,7 @@
 #include "render/io/png_writer.h"
 #include "render/sample_shading.h"
 
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -135,7 +136,9 @@ bool WriteImage(const std::string& path, const Image& image, const ImageMetadata
     ok = WritePng(temp, image, metadata, options.bits, options.pngCompression, options.threads,
                   &why);
   else if (isFloat)
-    ok = exr->Write(temp, image, metadata, &why);
+    ok = exr->Write(temp, image, metadata,
+                    options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency(),
+                    &why);
   else
     ok = tiff->Write(temp, format, image, metadata, options.bits, &why);
   std::error_code ec;

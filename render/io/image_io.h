@@ -68,7 +68,7 @@ struct ImageWriteOptions {
   /// strategy (render/io/png_writer.cpp), fast, and the level barely matters with it; levels
   /// 6–9 use zlib's default strategy: smaller files, slower.
   int pngCompression = 4;
-  int threads = 0;  ///< PNG: threads compressing strips (0: all cores), like RenderOptions'
+  int threads = 0;  ///< PNG and EXR: threads compressing (0: all cores), like RenderOptions'
 };
 
 /// The text keywords of a region PNG's frame size (decimal pixels).
