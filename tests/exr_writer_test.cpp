@@ -215,6 +215,27 @@ TEST(ExrWriterTest, SameImageSameBytesAndDateTimeFromTheEnvironment) {
   EXPECT_EQ(dateTime("c.exr"), "1970:01:02 00:00:00");
 }
 
+TEST(ExrWriterTest, AnyNumberOfThreadsWritesTheSameBytes) {
+  // OpenEXR compresses blocks on its worker threads and the calling thread writes them in
+  // order: 1, 2 and 5 threads (more than this machine's cores) give one file. 300 rows: 19
+  // ZIP blocks, the last one short.
+  const fs::path dir = FreshDir("exr_writer_threads");
+  const Image image = TestImage(70, 300, {"Z"}, 11);
+  const ImageMetadata meta = TestMetadata();
+  std::string error;
+  std::vector<std::string> files;
+  for (int threads : {1, 2, 5}) {
+    const fs::path path = dir / ("t" + std::to_string(threads) + ".exr");
+    ASSERT_TRUE(
+        WriteImage(path.string(), image, meta, ImageWriteOptions{.threads = threads}, &error))
+        << error;
+    files.push_back(Bytes(path));
+  }
+  EXPECT_FALSE(files[0].empty());
+  EXPECT_EQ(files[0], files[1]);
+  EXPECT_EQ(files[0], files[2]);
+}
+
 TEST(ExrWriterTest, AMissingModuleIsRefusedInOneLine) {
   const fs::path dir = FreshDir("exr_writer_missing");
   std::string error;
