@@ -5,6 +5,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -19,16 +21,54 @@ namespace patchlight {
 
 namespace {
 
-// FramePoints of the points `visit` passes to its callback (every point, on each call, in any
-// order): the bounds, extents and distance are minima and maxima, the same in any order, so the
-// result is FramePoints' of the list bit for bit.
-template <typename Visit>
-CameraDesc FrameVisited(const Visit& visit, double aspect) {
+// The three passes of FrameVisited over the points, each a reduction by minima and maxima:
+// Add takes one point, Join another part's result. Minima and maxima are the same in any
+// order, so any split of the points gives the result of one pass over a list bit for bit.
+struct BoundsPass {
+  Bounds3 bounds;
+  void Add(const glm::dvec3& p) { bounds.Extend(p); }
+  void Join(const BoundsPass& o) { bounds.Extend(o.bounds); }
+};
+
+struct ExtentPass {  // the points' extent along `right` and `camUp`, about c
+  glm::dvec3 c, right, camUp;
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  void Add(const glm::dvec3& p) {
+    x0 = std::min(x0, glm::dot(p - c, right));
+    x1 = std::max(x1, glm::dot(p - c, right));
+    y0 = std::min(y0, glm::dot(p - c, camUp));
+    y1 = std::max(y1, glm::dot(p - c, camUp));
+  }
+  void Join(const ExtentPass& o) {
+    x0 = std::min(x0, o.x0);
+    x1 = std::max(x1, o.x1);
+    y0 = std::min(y0, o.y0);
+    y1 = std::max(y1, o.y1);
+  }
+};
+
+// A point at (x, y, z) along (right, camUp, toEye) about the target needs |x| ≤ tanH·(D − z)
+// and |y| ≤ tanV·(D − z): the distance D is the largest bound of any point.
+struct DistancePass {
+  glm::dvec3 target, right, camUp, toEye;
+  double tanH, tanV, radius, distance;
+  void Add(const glm::dvec3& p) {
+    const glm::dvec3 r = p - target;
+    const double x = glm::dot(r, right), y = glm::dot(r, camUp), z = glm::dot(r, toEye);
+    distance = std::max(
+        {distance, z + std::abs(x) / tanH, z + std::abs(y) / tanV, z + 0.01 * radius + 1e-9});
+  }
+  void Join(const DistancePass& o) { distance = std::max(distance, o.distance); }
+};
+
+// FramePoints of the points `reduce` passes: reduce(pass) returns `pass` after Add of every
+// point (in any order and any number of parts, joined).
+template <typename Reduce>
+CameraDesc FrameVisited(const Reduce& reduce, double aspect) {
   CameraDesc desc;
   desc.fovDegrees = 30.0;
   desc.up = glm::dvec3(0, 0, 1);
-  Bounds3 bounds;
-  visit([&](const glm::dvec3& p) { bounds.Extend(p); });
+  const Bounds3 bounds = reduce(BoundsPass{}).bounds;
   if (bounds.Empty()) return desc;
   // Three-quarter view from the front (−y), to the right (+x) and above (+z).
   const glm::dvec3 toEye = glm::normalize(glm::dvec3(0.5, -1.0, 0.65));
@@ -39,28 +79,23 @@ CameraDesc FrameVisited(const Visit& visit, double aspect) {
   // Aim at the middle of the points' extent across the view (not the bounds' centre, which a
   // three-quarter view shows off-centre), so the model sits in the middle of the image.
   const glm::dvec3 c = bounds.Center();
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  visit([&](const glm::dvec3& p) {
-    x0 = std::min(x0, glm::dot(p - c, right));
-    x1 = std::max(x1, glm::dot(p - c, right));
-    y0 = std::min(y0, glm::dot(p - c, camUp));
-    y1 = std::max(y1, glm::dot(p - c, camUp));
-  });
-  desc.target = c + 0.5 * (x0 + x1) * right + 0.5 * (y0 + y1) * camUp;
+  const ExtentPass extent = reduce(ExtentPass{.c = c, .right = right, .camUp = camUp});
+  desc.target = c + 0.5 * (extent.x0 + extent.x1) * right + 0.5 * (extent.y0 + extent.y1) * camUp;
 
-  // Back off until every point is inside the view with a margin: a point at (x, y, z) along
-  // (right, camUp, toEye) about the target needs |x| ≤ tanH·(D − z) and |y| ≤ tanV·(D − z).
+  // Back off until every point is inside the view with a margin.
   constexpr double kMargin = 0.12;
   const double tanV = std::tan(0.5 * glm::radians(desc.fovDegrees)) * (1.0 - kMargin);
   const double tanH = tanV * std::max(aspect, 1e-6);
   const double radius = 0.5 * glm::length(bounds.Diagonal());
-  double distance = radius * 1e-3 + 1e-9;
-  visit([&](const glm::dvec3& p) {
-    const glm::dvec3 r = p - desc.target;
-    const double x = glm::dot(r, right), y = glm::dot(r, camUp), z = glm::dot(r, toEye);
-    distance = std::max(
-        {distance, z + std::abs(x) / tanH, z + std::abs(y) / tanV, z + 0.01 * radius + 1e-9});
-  });
+  const double distance = reduce(DistancePass{.target = desc.target,
+                                              .right = right,
+                                              .camUp = camUp,
+                                              .toEye = toEye,
+                                              .tanH = tanH,
+                                              .tanV = tanV,
+                                              .radius = radius,
+                                              .distance = radius * 1e-3 + 1e-9})
+                              .distance;
   desc.eye = desc.target + distance * toEye;
   // Orthographic users get the same framing: the view height that fits at the target depth.
   desc.orthoHeight = 2.0 * distance * std::tan(0.5 * glm::radians(desc.fovDegrees));
@@ -100,8 +135,9 @@ std::vector<glm::dvec3> SurfacePoints(const PatchSet& surface) {
 
 CameraDesc FramePoints(std::span<const glm::dvec3> points, double aspect) {
   return FrameVisited(
-      [&](const auto& f) {
-        for (const glm::dvec3& p : points) f(p);
+      [&](auto pass) {
+        for (const glm::dvec3& p : points) pass.Add(p);
+        return pass;
       },
       aspect);
 }
@@ -126,8 +162,8 @@ std::vector<glm::dvec3> FramingPoints(const Scene& scene) {
 
 CameraDesc FrameSceneSurfaces(const Scene& scene, double aspect) {
   // Each distinct model evaluated once; its points placed by every object that references it,
-  // on each of FrameVisited's passes (the same products as FramingPoints', so the same bits).
-  // The same order as FramingPoints' list too: object by object.
+  // on each of FrameVisited's passes (the same products as FramingPoints', so the same bits),
+  // the objects in parallel (100,000 instanced teapots place 80 M points a pass).
   std::unordered_map<const PatchSet*, size_t> index;
   std::vector<std::vector<glm::dvec3>> models;
   std::vector<size_t> modelOf;
@@ -137,10 +173,20 @@ CameraDesc FrameSceneSurfaces(const Scene& scene, double aspect) {
     modelOf.push_back(it->second);
   }
   return FrameVisited(
-      [&](const auto& f) {
-        for (size_t o = 0; o < scene.objects.size(); ++o)
-          for (const glm::dvec3& p : models[modelOf[o]])
-            f(glm::dvec3(scene.objects[o].worldFromObject * glm::dvec4(p, 1.0)));
+      [&](const auto& pass) {
+        using Pass = std::decay_t<decltype(pass)>;
+        return tbb::parallel_reduce(
+            tbb::blocked_range<size_t>(0, scene.objects.size()), pass,
+            [&](const tbb::blocked_range<size_t>& range, Pass part) {
+              for (size_t o = range.begin(); o != range.end(); ++o)
+                for (const glm::dvec3& p : models[modelOf[o]])
+                  part.Add(glm::dvec3(scene.objects[o].worldFromObject * glm::dvec4(p, 1.0)));
+              return part;
+            },
+            [](Pass a, const Pass& b) {
+              a.Join(b);
+              return a;
+            });
       },
       aspect);
 }
