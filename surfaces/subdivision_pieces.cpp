@@ -120,7 +120,6 @@ SubdivisionPieces::SubdivisionPieces(const RefinerFactory& makeRefiner,
     facePtex_.assign(numFaces, -1);
     facePart_.assign(numFaces, -1);
     facePieces_.assign(numFaces, {});
-    faceBezierPieces_.assign(numFaces, 0);
     for (int f = 0; f < numFaces; ++f) {
       if (base.GetFaceVertices(f).size() != 4 || base.IsFaceHole(f) || !wanted(f)) continue;
       facePtex_[f] = ptex.GetFaceId(f);
@@ -225,7 +224,6 @@ void SubdivisionPieces::BuildPart(Far::TopologyRefiner& refiner, int partIndex,
         for (int k = 0; k < 16; ++k)
           g[k] = cvs[k] >= 0 ? points[cvs[k]].Vec() : glm::dvec3(0.0);  // phantom: replaced
         piece.bezier = static_cast<int>(part.bezier.size());
-        piece.rank = static_cast<std::uint16_t>(faceBezierPieces_[f]++);
         part.bezier.emplace_back(3, 3, BSplinePieceAsBezier(g, param.GetBoundary()));
       } else if (type == Far::PatchDescriptor::GREGORY_BASIS && cvs.size() == kGregoryPoints) {
         piece.gregory = static_cast<int>(part.gregoryPoints.size() / kGregoryPoints);
@@ -442,86 +440,51 @@ class SubdivisionPieces::PieceFinder {
   glm::dvec2 lo_{0.0}, hi_{0.0};
 };
 
-template <class Single, class Group>
+template <class Single, class Run>
 void SubdivisionPieces::VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
-                                    double scale, const Single& single, const Group& group) const {
+                                    double scale, const Single& single, const Run& run) const {
   assert(Covers(face));
   const Part& part = parts_[facePart_[face]];
   PieceFinder finder(part, facePtex_[face]);
-  if (st.empty()) return;
-  thread_local std::vector<int> bezierPoint, bezierRank, order, count, groupPoint;
-  thread_local std::vector<glm::dvec2> faceUv, local, groupUv;
-  thread_local std::vector<const Far::PatchTable::PatchHandle*> bezierHandle;
+  const std::size_t n = st.size();
+  if (n == 0) return;
   // The face's (u,v) of every point, and their bounding box.
-  faceUv.resize(st.size());
+  thread_local std::vector<glm::dvec2> faceUv;
+  faceUv.resize(n);
   glm::dvec2 lo(1.0), hi(0.0);
-  for (std::size_t k = 0; k < st.size(); ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     faceUv[k] = ClampUnit(origin + scale * ClampUnit(st[k]));
     lo = glm::min(lo, faceUv[k]);
     hi = glm::max(hi, faceUv[k]);
   }
-  // The piece's own (s,t): the face's (u,v) normalized into it, exactly (powers of two), and
-  // d/dst = scale·2^depth·d/dpiece.
-  const auto wholeBatch = [&](const Far::PatchTable::PatchHandle& h, std::vector<glm::dvec2>& uv) {
+  // Points [k0, k1) of Bézier piece h at the piece's own (s,t): the face's (u,v) normalized
+  // into it, exactly (powers of two), and d/dst = scale·2^depth·d/dpiece.
+  const auto bezierRun = [&](const Far::PatchTable::PatchHandle& h, std::size_t k0,
+                             std::size_t k1) {
     const Far::PatchParam param = part.table->GetPatchParam(h);
-    for (glm::dvec2& p : uv) param.Normalize(p.x, p.y);
-    group(part.bezier[part.pieces[h.patchIndex].bezier], std::span(uv), std::span<const int>(),
-          scale / param.GetParamFraction());
+    for (std::size_t k = k0; k < k1; ++k) param.Normalize(faceUv[k].x, faceUv[k].y);
+    run(part.bezier[part.pieces[h.patchIndex].bezier], std::span(faceUv).subspan(k0, k1 - k0), k0,
+        scale / param.GetParamFraction());
   };
   // A piece holds the box (pieces are boxes), so every point: most batches, one Bézier piece.
   const Far::PatchTable::PatchHandle* first = finder.Find(lo);
   if (finder.Holds(hi) && part.pieces[first->patchIndex].bezier >= 0) {
-    wholeBatch(*first, faceUv);
+    bezierRun(*first, 0, n);
     return;
   }
-  // Else Gregory and deep regular pieces evaluate point by point as they are found; points in
-  // Bézier pieces are collected, grouped by piece (a counting sort over the face's few Bézier
-  // pieces) and evaluated a batch per piece.
-  bezierPoint.clear();
-  bezierHandle.clear();
-  bezierRank.clear();
-  local.clear();
-  for (std::size_t k = 0; k < st.size(); ++k) {
-    const glm::dvec2 uv = faceUv[k];
-    const Far::PatchTable::PatchHandle* h = finder.Find(uv);
+  // Else run by run: the points in order, a run ending where a point leaves the piece of the
+  // run's first point (samples come pixel by pixel, so runs are a pixel's samples or more).
+  for (std::size_t k0 = 0; k0 < n;) {
+    const Far::PatchTable::PatchHandle* h = finder.Find(faceUv[k0]);
+    std::size_t k1 = k0 + 1;
+    while (k1 < n && finder.Holds(faceUv[k1])) ++k1;
     const Piece& piece = part.pieces[h->patchIndex];
     if (piece.bezier >= 0) {
-      bezierPoint.push_back(static_cast<int>(k));
-      bezierRank.push_back(piece.rank);
-      bezierHandle.push_back(h);
-      local.push_back(uv);
+      bezierRun(*h, k0, k1);
     } else {
-      single(k, part, *h, piece, uv, ClampUnit(st[k]));
+      for (std::size_t k = k0; k < k1; ++k) single(k, part, *h, piece, faceUv[k], ClampUnit(st[k]));
     }
-  }
-  const std::size_t m = bezierPoint.size();
-  if (m == 0) return;
-  if (m == st.size() && std::all_of(bezierRank.begin(), bezierRank.end(),
-                                    [&](int r) { return r == bezierRank[0]; })) {
-    wholeBatch(*bezierHandle[0], local);  // one Bézier piece takes every point after all
-    return;
-  }
-  const int ranks = faceBezierPieces_[face];
-  count.assign(ranks + 1, 0);
-  for (std::size_t j = 0; j < m; ++j) ++count[bezierRank[j] + 1];
-  for (int r = 0; r < ranks; ++r) count[r + 1] += count[r];
-  order.resize(m);
-  for (std::size_t j = 0; j < m; ++j) order[count[bezierRank[j]]++] = static_cast<int>(j);
-  // count[r] is now the end of group r (and the start of group r + 1).
-  for (std::size_t begin = 0; begin < m;) {
-    const std::size_t end = static_cast<std::size_t>(count[bezierRank[order[begin]]]);
-    const Far::PatchTable::PatchHandle* h = bezierHandle[order[begin]];
-    const Far::PatchParam param = part.table->GetPatchParam(*h);
-    groupUv.resize(end - begin);
-    groupPoint.resize(end - begin);
-    for (std::size_t j = begin; j < end; ++j) {
-      groupUv[j - begin] = local[order[j]];
-      param.Normalize(groupUv[j - begin].x, groupUv[j - begin].y);
-      groupPoint[j - begin] = bezierPoint[order[j]];
-    }
-    group(part.bezier[part.pieces[h->patchIndex].bezier], std::span(groupUv),
-          std::span<const int>(groupPoint), scale / param.GetParamFraction());
-    begin = end;
+    k0 = k1;
   }
 }
 
@@ -529,8 +492,6 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
                                  double scale, double lengthScale, std::span<SurfaceSample> out,
                                  std::span<SecondDerivatives> second) const {
   assert(out.size() == st.size() && (second.empty() || second.size() == st.size()));
-  thread_local std::vector<SurfaceSample> batch;
-  thread_local std::vector<SecondDerivatives> batch2;
   const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
                           const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
     SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
@@ -539,37 +500,21 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     else
       EvaluateBSpline(part, h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
   };
-  const auto group = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv,
-                         std::span<const int> points, double d1) {
-    const std::size_t n = uv.size();
-    // Every point (points empty): straight into `out`; else through a batch.
-    const bool all = points.empty();
-    if (!all) {
-      batch.resize(n);
-      batch2.resize(second.empty() ? 0 : n);
-    }
-    const std::span<SurfaceSample> outs = all ? out : std::span(batch);
-    const std::span<SecondDerivatives> outs2 = all ? second : std::span(batch2);
-    bezier.Evaluate(uv, outs, outs2);
-    for (std::size_t j = 0; j < n; ++j) {
-      SurfaceSample& o = all ? out[j] : (out[points[j]] = outs[j]);
-      o.dPdu *= d1;
-      o.dPdv *= d1;
-      if (!second.empty()) {
-        SecondDerivatives& d2 = all ? second[j] : (second[points[j]] = outs2[j]);
-        d2.d2Pduu *= d1 * d1;
-        d2.d2Pduv *= d1 * d1;
-        d2.d2Pdvv *= d1 * d1;
-      }
-    }
+  const auto run = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv, std::size_t k0,
+                       double d1) {
+    const std::span<SurfaceSample> o = out.subspan(k0, uv.size());
+    const std::span<SecondDerivatives> o2 = second.empty() ? second : second.subspan(k0, uv.size());
+    bezier.Evaluate(uv, o, o2);
+    for (SurfaceSample& x : o) x.dPdu *= d1, x.dPdv *= d1;
+    for (SecondDerivatives& d2 : o2)
+      d2.d2Pduu *= d1 * d1, d2.d2Pduv *= d1 * d1, d2.d2Pdvv *= d1 * d1;
   };
-  VisitPieces(face, st, origin, scale, single, group);
+  VisitPieces(face, st, origin, scale, single, run);
 }
 
 void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
                                      double scale, double lengthScale, double* rows,
                                      std::size_t stride) const {
-  thread_local std::vector<double> batch;
   const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
                           const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
     SurfaceSample o;
@@ -580,19 +525,9 @@ void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, g
     WriteSampleRows(o, rows + k, stride);
   };
   // P, N and normalDefined do not depend on the scale of the derivatives.
-  const auto group = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv,
-                         std::span<const int> points, double) {
-    if (points.empty()) {
-      bezier.EvaluateRows(uv, rows, stride);
-      return;
-    }
-    const std::size_t n = uv.size();
-    batch.resize(kSampleRows * n);
-    bezier.EvaluateRows(uv, batch.data(), n);
-    for (int c = 0; c < kSampleRows; ++c)
-      for (std::size_t j = 0; j < n; ++j) rows[c * stride + points[j]] = batch[c * n + j];
-  };
-  VisitPieces(face, st, origin, scale, single, group);
+  const auto run = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv, std::size_t k0,
+                       double) { bezier.EvaluateRows(uv, rows + k0, stride); };
+  VisitPieces(face, st, origin, scale, single, run);
 }
 
 std::size_t SubdivisionPieces::MemoryBytes() const {

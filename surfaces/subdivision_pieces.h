@@ -102,7 +102,6 @@ class SubdivisionPieces {
     int gregory = -1;           // its 20 points' index in its part's gregoryPoints (÷ 20), or −1
     bool bspline = false;       // a deep regular piece, evaluated from its part's points
     std::uint8_t boundary = 0;  // its boundary mask (Far::PatchParam::GetBoundary)
-    std::uint16_t rank = 0;     // a Bézier piece's number among its face's Bézier pieces
   };
   // One batch's patch table, its map, its pieces (by patch table index) and their points.
   struct Part {
@@ -120,12 +119,11 @@ class SubdivisionPieces {
                  std::span<const glm::dvec3> positions, std::vector<char>& unsupported);
   class PieceFinder;
   // Finds the piece of each point (clamped as Evaluate says): single(k, part, handle, piece,
-  // uv, st) for a point k in a Gregory or deep piece, group(bezier, pieceUv, points, d1) for
-  // the points of one Bézier piece, at its own (s,t), with d/dst = d1·d/ds; `points` names
-  // them, or is empty when the group is every point in order.
-  template <class Single, class Group>
+  // uv, st) for a point k in a Gregory or deep piece, run(bezier, pieceUv, k0, d1) for points
+  // [k0, k0 + pieceUv.size()) in one Bézier piece, at its own (s,t), with d/dst = d1·d/ds.
+  template <class Single, class Run>
   void VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
-                   const Single& single, const Group& group) const;
+                   const Single& single, const Run& run) const;
   void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
@@ -137,7 +135,6 @@ class SubdivisionPieces {
   std::vector<int> facePtex_;                 // base face → its ptex face, −1 if not covered
   std::vector<int> facePart_;                 // base face → its part, −1 if not covered
   std::vector<std::vector<int>> facePieces_;  // base face → its pieces (its part's indices)
-  std::vector<int> faceBezierPieces_;         // base face → how many of them are Bézier
 };
 
 }  // namespace patchlight
