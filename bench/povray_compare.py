@@ -180,7 +180,7 @@ def main():
     print("runs of each: %d (wall: median, peak: max)" % len(pl_runs))
     print("patchlight  wall %7.2f s  peak %7.1f MB" % (pl_time, pl_rss))
     print("povray      wall %7.2f s  peak %7.1f MB" % (pov_time, pov_rss))
-    print("ratio povray/patchlight %.2fx (target >= 20x)" % (pov_time / pl_time))
+    print("ratio povray/patchlight %.2fx (issue 16's target: >= 50x)" % (pov_time / pl_time))
     print("files in %s" % out)
 
 
