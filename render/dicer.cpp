@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <unordered_map>
 
 namespace patchlight {
 namespace {
@@ -342,9 +343,14 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
 }
 
 Bounds3 SceneWorldBounds(const Scene& scene) {
+  // Each distinct model's bounds once (a PatchSet bounds all its patches on every call; 100,000
+  // instances of one model would bound it 100,000 times).
+  std::unordered_map<const PatchSet*, Bounds3> modelBounds;
   Bounds3 world;
   for (const SceneObject& obj : scene.objects) {
-    const Bounds3 b = obj.surface->Bounds();
+    const auto [it, added] = modelBounds.try_emplace(obj.surface.get());
+    if (added) it->second = obj.surface->Bounds();
+    const Bounds3& b = it->second;
     if (b.Empty()) continue;
     for (int k = 0; k < 8; ++k) {
       const glm::dvec3 q((k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
