@@ -55,16 +55,6 @@ void BSplineBasis(double t, double w[4], double d[4], double dd[4]) {
   dd[3] = t;
 }
 
-// A point in the form Far's PrimvarRefiner and stencil tables interpolate.
-struct FarPoint {
-  double xyz[3];
-  void Clear(void* = nullptr) { xyz[0] = xyz[1] = xyz[2] = 0.0; }
-  void AddWithWeight(const FarPoint& src, double weight) {
-    for (int k = 0; k < 3; ++k) xyz[k] += weight * src.xyz[k];
-  }
-  glm::dvec3 Vec() const { return glm::dvec3(xyz[0], xyz[1], xyz[2]); }
-};
-
 // A regular piece's 16 B-spline points (4×4 row-major, u along a row, the piece at [1..2]²)
 // → its bicubic Bézier net. First the phantom rows and columns of a boundary mask: Far's
 // regular basis folds the weight of each phantom point onto its two inner neighbours

@@ -49,6 +49,17 @@
 
 namespace patchlight {
 
+/// A point in the form Far's PrimvarRefiner and stencil tables interpolate (Clear +
+/// AddWithWeight); the pieces' refined points and SubdivisionSurface's limit points.
+struct FarPoint {
+  double xyz[3];
+  void Clear(void* = nullptr) { xyz[0] = xyz[1] = xyz[2] = 0.0; }
+  void AddWithWeight(const FarPoint& src, double weight) {
+    for (int k = 0; k < 3; ++k) xyz[k] += weight * src.xyz[k];
+  }
+  glm::dvec3 Vec() const { return glm::dvec3(xyz[0], xyz[1], xyz[2]); }
+};
+
 class SubdivisionPieces {
  public:
   /// A new unrefined Catmull-Clark refiner of the cage.

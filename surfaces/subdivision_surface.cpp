@@ -755,20 +755,6 @@ const ObjCage& SubdivisionSurface::Cage() const {
   return impl_->cage;
 }
 
-namespace {
-
-// A point in the form Far::PrimvarRefiner interpolates (Clear + AddWithWeight).
-struct FarPoint {
-  double xyz[3];
-  void Clear(void* = nullptr) { xyz[0] = xyz[1] = xyz[2] = 0.0; }
-  void AddWithWeight(const FarPoint& src, double weight) {
-    for (int k = 0; k < 3; ++k) xyz[k] += weight * src.xyz[k];
-  }
-  glm::dvec3 Vec() const { return glm::dvec3(xyz[0], xyz[1], xyz[2]); }
-};
-
-}  // namespace
-
 bool RefineCage(const SubdivisionSurface& surface, int levels, RefinedCage* out,
                 std::string* error) {
   const ObjCage& cage = surface.Cage();
