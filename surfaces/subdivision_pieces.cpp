@@ -346,9 +346,7 @@ void SubdivisionPieces::EvaluateGregory(const Part& part,
       d2.d2Pduv += wuv[k] * cv[k];
       d2.d2Pdvv += wvv[k] * cv[k];
     }
-    d2.d2Pduu *= scale * scale;
-    d2.d2Pduv *= scale * scale;
-    d2.d2Pdvv *= scale * scale;
+    d2.Rescale(scale);
     if (second != nullptr) *second = d2;
   }
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
@@ -390,9 +388,7 @@ void SubdivisionPieces::EvaluateBSpline(const Part& part,
       d2.d2Pduv += dv[i] * rowU[i];
       d2.d2Pdvv += ddv[i] * row[i];
     }
-    d2.d2Pduu *= d1 * d1;
-    d2.d2Pduv *= d1 * d1;
-    d2.d2Pdvv *= d1 * d1;
+    d2.Rescale(d1);
     if (second != nullptr) *second = d2;
   }
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
@@ -496,8 +492,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
     const std::span<SecondDerivatives> o2 = second.empty() ? second : second.subspan(k0, uv.size());
     bezier.Evaluate(uv, o, o2);
     for (SurfaceSample& x : o) x.dPdu *= d1, x.dPdv *= d1;
-    for (SecondDerivatives& d2 : o2)
-      d2.d2Pduu *= d1 * d1, d2.d2Pduv *= d1 * d1, d2.d2Pdvv *= d1 * d1;
+    for (SecondDerivatives& d2 : o2) d2.Rescale(d1);
   };
   VisitPieces(face, st, origin, scale, single, run);
 }

@@ -737,11 +737,7 @@ void SubdivisionSurface::EvaluateFace(int face, std::span<const glm::dvec2> uv,
     // Back from normalized sub-face to tiled coordinates: d/du = 2 d/ds.
     out[k].dPdu *= 2.0;
     out[k].dPdv *= 2.0;
-    if (d2 != nullptr) {
-      d2->d2Pduu *= 4.0;
-      d2->d2Pduv *= 4.0;
-      d2->d2Pdvv *= 4.0;
-    }
+    if (d2 != nullptr) d2->Rescale(2.0);
   }
 }
 

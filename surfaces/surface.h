@@ -98,6 +98,14 @@ struct SecondDerivatives {
   glm::dvec3 d2Pduu{0.0};  ///< ∂²P/∂u²
   glm::dvec3 d2Pduv{0.0};  ///< ∂²P/∂u∂v
   glm::dvec3 d2Pdvv{0.0};  ///< ∂²P/∂v²
+
+  /// With respect to parameters scaled by `s` (d/du' = s·d/du): each times s².
+  void Rescale(double s) {
+    const double s2 = s * s;
+    d2Pduu *= s2;
+    d2Pduv *= s2;
+    d2Pdvv *= s2;
+  }
 };
 
 /// A list of patches. The hot call is batched: one virtual call evaluates a span of (u,v).
