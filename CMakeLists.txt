@@ -28,8 +28,14 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # the PNG writer (render/io/png_writer.cpp)
 # Google Highway: the batched Bézier kernels, one per instruction set, picked at run time
-# (surfaces/bezier_kernels.cpp). Debian ships its CMake config.
+# (surfaces/bezier_kernels.cpp). Debian ships its CMake config. patchlight uses its headers
+# only: the run-time choice is patchlight's own (surfaces/vector_targets.h), because Debian's
+# libhwy.so costs every process 4-5 ms before main. patchlight_hwy carries the include path;
+# only tests/vector_targets_test.cpp links the library, to compare the two choices.
 find_package(hwy 1.0 REQUIRED)
+add_library(patchlight_hwy INTERFACE)
+target_include_directories(patchlight_hwy SYSTEM INTERFACE
+  $<BUILD_INTERFACE:$<TARGET_PROPERTY:hwy::hwy,INTERFACE_INCLUDE_DIRECTORIES>>)
 # MPI, optional: `mpirun -np N patchlight render|study` shares the work between processes
 # (samples/mpi_session.h). Open MPI on Debian (scripts/install-deps.sh); without it, or with
 # -DPATCHLIGHT_WITH_MPI=OFF, the program is built for one process. No deprecated C++ bindings.

@@ -10,7 +10,7 @@ target_sources(patchlight_bench PRIVATE
   peak_bench.cpp  # the core's peak flop/s (docs/performance.md); AVX-512/AVX2 by target attributes
 )
 target_link_libraries(patchlight_bench PRIVATE render surfaces shading benchmark::benchmark_main
-                      hwy::hwy patchlight_warnings)
+                      patchlight_hwy patchlight_warnings)
 target_compile_definitions(patchlight_bench PRIVATE
   PATCHLIGHT_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   PATCHLIGHT_BENCH_CAD_MODULE="$<TARGET_FILE:patchlight_cad>")

@@ -8,6 +8,7 @@
 #include "render/raster_kernels.h"
 #include "render/rasterizer.h"
 #include "surfaces/builtin_models.h"
+#include "surfaces/vector_targets.h"
 
 #include <benchmark/benchmark.h>
 #include <hwy/targets.h>
@@ -52,10 +53,10 @@ BENCHMARK(BM_DiceTeapot)->Unit(benchmark::kMillisecond);
 // target 0: whatever the CPU's best is; otherwise that Highway target, forced.
 void BM_RasterizeTile(benchmark::State& state, std::int64_t target) {
   if (target != 0) {
-    hwy::SetSupportedTargetsForTest(target);
+    ForceVectorTargetsForTest(target);
     if (detail::RasterKernelActiveTarget() != target) {
       state.SkipWithError("target not selectable");
-      hwy::SetSupportedTargetsForTest(0);
+      ForceVectorTargetsForTest(0);
       return;
     }
   }
@@ -73,7 +74,7 @@ void BM_RasterizeTile(benchmark::State& state, std::int64_t target) {
     for (uint32_t p = 0; p < diced.size(); ++p) RasterizePatch(diced[p], p, 1e-6f, samples);
     benchmark::DoNotOptimize(samples.depth.data());
   }
-  hwy::SetSupportedTargetsForTest(0);
+  ForceVectorTargetsForTest(0);
   state.SetItemsProcessed(state.iterations() * int64_t(region.NumSamples()));
 }
 BENCHMARK_CAPTURE(BM_RasterizeTile, best, std::int64_t{0});

@@ -6,6 +6,7 @@
 #include "shading/phong_batch.h"
 #include "surfaces/bezier_kernels.h"
 #include "surfaces/builtin_models.h"
+#include "surfaces/vector_targets.h"
 
 #include <benchmark/benchmark.h>
 #include <hwy/targets.h>
@@ -99,10 +100,10 @@ void BM_BezierKernel(benchmark::State& state, std::int64_t target, std::string k
   const int batch = int(state.range(0));
   std::vector<glm::dvec2> uv = RandomUV(batch);
   std::vector<SurfaceSample> out(batch);
-  hwy::SetSupportedTargetsForTest(target);
+  ForceVectorTargetsForTest(target);
   if (detail::BezierKernelActiveTarget() != target) {
     state.SkipWithError("target not selectable");
-    hwy::SetSupportedTargetsForTest(0);
+    ForceVectorTargetsForTest(0);
     return;
   }
   size_t patch = 0;
@@ -111,7 +112,7 @@ void BM_BezierKernel(benchmark::State& state, std::int64_t target, std::string k
     benchmark::DoNotOptimize(out.data());
     patch = (patch + 1) % patches.size();
   }
-  hwy::SetSupportedTargetsForTest(0);
+  ForceVectorTargetsForTest(0);
   const BezierPatch& p = patches[0];
   const double points = double(state.iterations()) * batch;
   state.SetItemsProcessed(int64_t(points));
@@ -171,7 +172,7 @@ BENCHMARK(BM_PhongShade);
 // The same points through ShadeBatch (shading/phong_batch.h) on one Highway target, from the
 // rows the shading pass hands it.
 void BM_PhongShadeBatch(benchmark::State& state, std::int64_t target) {
-  hwy::SetSupportedTargetsForTest(target);
+  ForceVectorTargetsForTest(target);
   Material material;
   std::vector<PreparedLight> lights;
   for (const Light& l : PhongBenchLights()) lights.push_back(PrepareLight(l));
@@ -188,7 +189,7 @@ void BM_PhongShadeBatch(benchmark::State& state, std::int64_t target) {
     benchmark::DoNotOptimize(rgb.data());
   }
   state.SetItemsProcessed(state.iterations() * int64_t(n));
-  hwy::SetSupportedTargetsForTest(0);
+  ForceVectorTargetsForTest(0);
 }
 
 const bool kPhongBatchBenchmarks = [] {

@@ -36,13 +36,15 @@ target_include_directories(patchlight_root INTERFACE
 foreach(_lib surfaces shading render)
   set_target_properties(${_lib} PROPERTIES OUTPUT_NAME patchlight_${_lib} EXPORT_NAME ${_lib})
 endforeach()
-# The two INTERFACE helpers travel in the export because the archives name them: patchlight_root
-# carries the include path; patchlight_warnings is a PRIVATE link, which a static library
-# records as $<LINK_ONLY:...> (it adds no flags to the consumer).
+# The INTERFACE helpers travel in the export because the archives name them: patchlight_root
+# carries the include path; patchlight_warnings and patchlight_hwy (Highway's headers) are
+# PRIVATE links, which a static library records as $<LINK_ONLY:...> (they add nothing to the
+# consumer).
 set_target_properties(patchlight_root PROPERTIES EXPORT_NAME root)
 set_target_properties(patchlight_warnings PROPERTIES EXPORT_NAME warnings)
+set_target_properties(patchlight_hwy PROPERTIES EXPORT_NAME hwy_headers)
 
-install(TARGETS surfaces shading render patchlight_root patchlight_warnings
+install(TARGETS surfaces shading render patchlight_root patchlight_warnings patchlight_hwy
   EXPORT patchlightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -59,7 +59,7 @@ target_sources(render PRIVATE
 set_source_files_properties(raster_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(render
   PUBLIC patchlight_root surfaces shading glm::glm
-  PRIVATE patchlight_warnings TBB::tbb hwy::hwy
+  PRIVATE patchlight_warnings TBB::tbb patchlight_hwy
   PRIVATE nlohmann_json::nlohmann_json)
 
 # io/: images without OpenImageIO at startup: the native PNG writer (zlib), and the loader

@@ -52,7 +52,7 @@ inline void WriteNormalized(float sumW, float sumA, float sumR, float sumG, floa
 void ResolveSeparable(const SeparableResolveJob& job);
 
 /// The Highway targets this build has a kernel for and this CPU runs, best first (tests force
-/// each with hwy::SetSupportedTargetsForTest), and the one a call uses now.
+/// each with ForceVectorTargetsForTest (surfaces/vector_targets.h)), and the one a call uses now.
 std::vector<std::int64_t> FilmKernelTargets();
 std::int64_t FilmKernelActiveTarget();
 

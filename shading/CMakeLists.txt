@@ -12,4 +12,4 @@ target_sources(shading PRIVATE
 set_source_files_properties(phong.cpp phong_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(shading
   PUBLIC patchlight_root glm::glm
-  PRIVATE patchlight_warnings hwy::hwy)
+  PRIVATE patchlight_warnings patchlight_hwy)

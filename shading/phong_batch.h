@@ -83,7 +83,8 @@ namespace detail {
 void PowBatch(const float* x, std::size_t count, float n, float* out);
 
 /// The Highway targets this build has kernels for and this CPU runs, best first; tests force
-/// each with hwy::SetSupportedTargetsForTest. The one dispatched to now, and a target's name.
+/// each with ForceVectorTargetsForTest (surfaces/vector_targets.h). The one dispatched to now, and
+/// a target's name.
 std::vector<std::int64_t> PhongBatchTargets();
 std::int64_t PhongBatchActiveTarget();
 std::string PhongBatchTargetName(std::int64_t target);

@@ -13,6 +13,8 @@ target_sources(surfaces PRIVATE
   model_info.cpp
   model_loader.cpp
   text_tokens.cpp
+  vector_targets.cpp  # which vector units the CPU runs, and Highway's dispatch over it
+  hwy_runtime.cpp
 )
 
 # The batched kernels reproduce the general path's results bit for bit: neither may contract
@@ -89,7 +91,7 @@ target_sources(surfaces PRIVATE "${_teapot_cpp}")
 
 target_link_libraries(surfaces
   PUBLIC patchlight_root glm::glm
-  PRIVATE patchlight_warnings Eigen3::Eigen OpenSubdiv::osdCPU TBB::tbb hwy::hwy)
+  PRIVATE patchlight_warnings Eigen3::Eigen OpenSubdiv::osdCPU TBB::tbb patchlight_hwy)
 target_link_libraries(surfaces PRIVATE ${CMAKE_DL_LIBS})
 
 # patchlight_cad.so: the only code that includes OpenCASCADE (surfaces/cad/: the reader, and

@@ -62,7 +62,8 @@ std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2
                                       double* rows, std::size_t stride, std::uint32_t* fallback);
 
 /// The Highway targets (HWY_AVX3, HWY_AVX2, ...) this build has kernels for and this CPU runs,
-/// best first. Tests and benchmarks force each with hwy::SetSupportedTargetsForTest.
+/// best first. Tests and benchmarks force each with ForceVectorTargetsForTest
+/// (surfaces/vector_targets.h).
 std::vector<std::int64_t> BezierKernelTargets();
 /// The target EvaluateBezierRegular dispatches to now, and its name ("AVX3", "AVX2", ...).
 std::int64_t BezierKernelActiveTarget();

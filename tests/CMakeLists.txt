@@ -15,7 +15,7 @@ target_sources(unit_tests PRIVATE
 target_sources(unit_tests PRIVATE bezier_kernels_test.cpp film_kernels_test.cpp
                                   phong_batch_test.cpp raster_kernels_test.cpp
                                   shading_points_test.cpp)
-target_link_libraries(unit_tests PRIVATE hwy::hwy)
+target_link_libraries(unit_tests PRIVATE patchlight_hwy)
 
 # Shading, and scene files.
 target_sources(unit_tests PRIVATE
@@ -93,6 +93,18 @@ target_link_libraries(unit_tests PRIVATE render surfaces shading GTest::gtest_ma
 # for a direct run of the binary).
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>")
+
+# patchlight's own choice of vector unit (surfaces/vector_targets.h) against Highway's, from
+# Debian's libhwy.so: a program of its own, the only one that links the library (patchlight's
+# archives define the two functions it would otherwise provide).
+add_executable(vector_targets_test vector_targets_test.cpp
+                                   ${PROJECT_SOURCE_DIR}/surfaces/vector_targets.cpp)
+target_link_libraries(vector_targets_test PRIVATE patchlight_root hwy::hwy GTest::gtest_main
+                      patchlight_warnings)
+target_compile_definitions(vector_targets_test PRIVATE
+  PATCHLIGHT_TEST_PROGRAM="$<TARGET_FILE:patchlight>")
+add_dependencies(vector_targets_test patchlight)
+gtest_discover_tests(vector_targets_test DISCOVERY_TIMEOUT 60)
 
 # Legal but nasty geometry renders without NaN.
 target_sources(unit_tests PRIVATE
