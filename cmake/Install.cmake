@@ -58,6 +58,10 @@ install(TARGETS patchlight_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patc
 install(TARGETS patchlight_exr LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
 # The same for the CAD module (surfaces/cad_module.h); OpenCASCADE is not in the export either.
 install(TARGETS patchlight_cad LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
+# The same for the MPI module (samples/mpi_module.h), loaded only under an MPI launcher.
+if(TARGET patchlight_mpi)
+  install(TARGETS patchlight_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/patchlight)
+endif()
 
 # Only the public headers: what a program that loads, evaluates and renders models includes.
 # The pipeline's inner stages (dicer, rasterizer, shading pass, film, filters, AOV tiles), the

@@ -18,9 +18,21 @@ target_sources(patchlight PRIVATE
 # Under mpirun the ranks share a frame's tiles and a study's cells (samples/mpi_session.h);
 # without MPI the same header is implemented for one process.
 target_sources(patchlight PRIVATE render_shared.cpp study_shared.cpp allowed_cores.cpp)
+# MPI itself is in patchlight_mpi.so (samples/mpi_module.h), loaded only when an MPI launcher
+# started the process: the program links no MPI library, whose loading would cost every run
+# 2.5-3.5 ms. A MODULE like patchlight_oiio, next to the program in the build tree.
 if(PATCHLIGHT_WITH_MPI)
   target_sources(patchlight PRIVATE mpi_session.cpp)
-  target_link_libraries(patchlight PRIVATE MPI::MPI_CXX)
+  add_library(patchlight_mpi MODULE mpi/mpi_module_impl.cpp)
+  target_link_libraries(patchlight_mpi PRIVATE patchlight_root patchlight_warnings MPI::MPI_CXX
+                        Threads::Threads)
+  set_target_properties(patchlight_mpi PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME patchlight_mpi
+    LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  add_dependencies(patchlight patchlight_mpi)
 else()
   target_sources(patchlight PRIVATE mpi_session_none.cpp)
 endif()

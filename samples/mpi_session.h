@@ -4,9 +4,10 @@
 // A session is an MPI job only when the program was built with MPI (PATCHLIGHT_WITH_MPI) and an
 // MPI launcher started it (mpirun/mpiexec or srun set OMPI_COMM_WORLD_SIZE, PMI_SIZE or
 // PMIX_RANK); otherwise it is one rank, every collective returns its own input, and MPI is never
-// initialized, so a plain run is exactly what it was without MPI and callers need no #ifdefs.
-// mpi.h is included only by samples/mpi_session.cpp; samples/mpi_session_none.cpp implements
-// this header for builds without MPI.
+// loaded or initialized, so a plain run is exactly what it was without MPI and callers need no
+// #ifdefs. MPI itself is in a module loaded only then (samples/mpi_module.h; mpi.h is included
+// only by samples/mpi/mpi_module_impl.cpp); samples/mpi_session_none.cpp implements this header
+// for builds without MPI.
 //
 // Threads: MPI runs at MPI_THREAD_SERIALIZED. Collectives are called by one thread of every
 // rank, in the same order on all ranks; SharedWork::Next may be called by any number of threads
@@ -45,7 +46,9 @@ int AllowedCores();
 
 class MpiSession {
  public:
-  /// Starts MPI when launched by an MPI launcher in a build with MPI (see above).
+  /// Starts MPI when launched by an MPI launcher in a build with MPI (see above). A launched
+  /// process that cannot load the MPI module says why and exits with status 1, before any
+  /// output is written: sharing no work, each rank would do the whole job.
   MpiSession();
   ~MpiSession();  ///< MPI_Finalize, if MPI was started
   MpiSession(const MpiSession&) = delete;
@@ -70,7 +73,7 @@ class MpiSession {
   int rank_ = 0;
   int size_ = 1;
   double startSeconds_ = 0.0;
-  bool started_ = false;
+  const class MpiModule* mpi_ = nullptr;  ///< non-null once MPI is started
 };
 
 /// The items 0..count−1 of one job shared by the session's ranks: every item goes to exactly

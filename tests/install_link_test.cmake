@@ -9,8 +9,8 @@
 #      image it wrote exists and is not empty;
 #   5. the OpenImageIO and OpenEXR modules are installed in <libdir>/patchlight, and the
 #      installed program writes a .tif and an .exr through them (found from its own folder, no
-#      PATCHLIGHT_OIIO_MODULE or PATCHLIGHT_EXR_MODULE), while the program itself links neither
-#      OpenImageIO nor OpenEXR.
+#      PATCHLIGHT_OIIO_MODULE or PATCHLIGHT_EXR_MODULE), while the program itself links none of
+#      OpenImageIO, OpenEXR, MPI (its module is installed there too) and Highway's library.
 #
 # cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DCXX_COMPILER=... [-DBUILD_TYPE=...]
 #       [-DGENERATOR=...] [-DCXX_FLAGS=...] [-DLINKER_FLAGS=...] -P install_link_test.cmake
@@ -68,6 +68,11 @@ foreach(_file
     message(FATAL_ERROR "not installed: ${_file}")
   endif()
 endforeach()
+# A build with MPI has the MPI module, and installs it with the others.
+if(EXISTS "${BUILD_DIR}/patchlight_mpi.so"
+   AND NOT EXISTS "${_config_dir}/../../patchlight/patchlight_mpi.so")
+  message(FATAL_ERROR "not installed: ${_config_dir}/../../patchlight/patchlight_mpi.so")
+endif()
 # The pipeline's inner stages stay private (cmake/Install.cmake lists the public headers).
 foreach(_private render/dicer.h render/rasterizer.h render/film.h render/io/png_writer.h
         surfaces/text_tokens.h)
@@ -155,7 +160,7 @@ foreach(_ext tif exr)
   message(STATUS "installed module: ${_out_image} (${_bytes} bytes) written through it")
 endforeach()
 run_step("ldd of the installed program" _ldd ldd "${_prefix}/bin/patchlight")
-foreach(_lib OpenImageIO OpenEXR)
+foreach(_lib OpenImageIO OpenEXR libmpi libhwy)
   string(FIND "${_ldd}" "${_lib}" _at)
   if(NOT _at EQUAL -1)
     message(FATAL_ERROR "the installed patchlight links ${_lib}:\n${_ldd}")

@@ -20,7 +20,7 @@ set(PATCHLIGHT_MPI_TEST_ENV
   "PATCHLIGHT_OIIO_MODULE=$<TARGET_FILE:patchlight_oiio>"
   "PATCHLIGHT_EXR_MODULE=$<TARGET_FILE:patchlight_exr>")
 # case, ranks it uses at most, timeout (seconds; each mpirun costs ~1 s of start-up here)
-foreach(spec "render-png;4;120" "render-exr;4;120" "render-modes;3;120" "study;3;90" "frames;6;120" "threads;2;60")
+foreach(spec "render-png;4;120" "render-exr;4;120" "render-modes;3;120" "study;3;90" "frames;6;120" "threads;2;60" "module;2;60")
   list(GET spec 0 name)
   list(GET spec 1 ranks)
   list(GET spec 2 timeout)

@@ -14,6 +14,8 @@ CASE is one of
               writing its own), fewer (every frame's tiles shared), and --skip-existing
   threads     each rank's thread pool has as many threads as the rank has CPUs in its affinity
               mask (what the launcher gave it), and --threads overrides it
+  module      MPI is loaded only under a launcher (samples/mpi_module.h): a plain run never looks
+              for the module; ranks that cannot load it say so and write nothing
 
 The environment (set by tests/mpi/CMakeLists.txt) keeps Open MPI on this machine: shared memory
 between ranks (btl self,vader), its runtime on loopback (oob_tcp_if_include lo).
@@ -182,9 +184,31 @@ def case_threads(r, tmp):
     r.expect(got == [3, 3], f"--threads 3: rank threads {got}:\n{done.stderr}")
 
 
+def case_module(r, tmp):
+    # MPI is in patchlight_mpi.so, loaded only under a launcher. Without one, a module path
+    # that names nothing is never looked at; under mpirun, a rank that cannot load the module
+    # says so in one line and exits 1 before writing anything (it would do the whole job alone).
+    missing = os.path.join(tmp, "no_such_module.so")
+    env = dict(os.environ, PATCHLIGHT_MPI_MODULE=missing)
+    out = os.path.join(tmp, "plain.png")
+    done = subprocess.run([r.patchlight, "render"] + SCENE + ["-o", out], env=env,
+                          capture_output=True, text=True, timeout=120)
+    r.expect(done.returncode == 0 and os.path.exists(out),
+             f"a plain run looked for the MPI module: exit {done.returncode}\n{done.stderr}")
+    out = os.path.join(tmp, "launched.png")
+    cmd = [r.mpiexec, r.np_flag, "2"] + r.preflags + [r.patchlight, "render"] + SCENE + ["-o", out]
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+    lines = [l for l in done.stderr.splitlines() if l.startswith("patchlight:")]
+    r.expect(done.returncode != 0, f"mpirun without the module exited 0:\n{done.stderr}")
+    # mpirun ends the job when the first rank exits, so the other may not get to print.
+    r.expect(1 <= len(lines) <= 2 and all("MPI module" in l and missing in l for l in lines),
+             f"expected a line per rank that got to print, naming {missing}:\n{done.stderr}")
+    r.expect(not os.path.exists(out), "a rank without the MPI module wrote the image")
+
+
 CASES = {"render-png": case_render_png, "render-exr": case_render_exr,
          "render-modes": case_render_modes, "study": case_study, "frames": case_frames,
-         "threads": case_threads}
+         "threads": case_threads, "module": case_module}
 
 
 def main():
