@@ -2,6 +2,7 @@
 // over MPI (Open MPI or MPICH; the only file that includes mpi.h). The program loads it only
 // when an MPI launcher started the process.
 #include "samples/mpi_module.h"
+#include "surfaces/module_entry.h"
 
 #include <mpi.h>
 
@@ -187,9 +188,6 @@ class Module final : public MpiModule {
 }  // namespace
 }  // namespace patchlight
 
-extern "C" __attribute__((visibility("default"))) patchlight::MpiModule* patchlight_mpi_module(
-    int* version) {
-  static patchlight::Module module;
-  if (version) *version = patchlight::kMpiModuleVersion;
-  return &module;
-}
+// The module's one entry point (samples/mpi_module.h).
+PATCHLIGHT_MODULE_ENTRY(patchlight_mpi_module, patchlight::kMpiModuleEntry, patchlight::MpiModule,
+                        patchlight::Module, patchlight::kMpiModuleVersion)

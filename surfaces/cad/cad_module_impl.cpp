@@ -11,6 +11,7 @@
 #include "surfaces/cad_module.h"
 
 #include "surfaces/cad/cad_mesh_impl.h"
+#include "surfaces/module_entry.h"
 
 #include <BRepBndLib.hxx>
 #include <BRepTools.hxx>
@@ -654,9 +655,6 @@ class CadModuleImpl final : public CadModule {
 }  // namespace
 }  // namespace patchlight
 
-extern "C" __attribute__((visibility("default"))) patchlight::CadModule* patchlight_cad_module(
-    int* version) {
-  static patchlight::CadModuleImpl module;
-  if (version) *version = patchlight::kCadModuleVersion;
-  return &module;
-}
+// The module's one entry point (surfaces/cad_module.h).
+PATCHLIGHT_MODULE_ENTRY(patchlight_cad_module, patchlight::kCadModuleEntry, patchlight::CadModule,
+                        patchlight::CadModuleImpl, patchlight::kCadModuleVersion)

@@ -8,6 +8,7 @@
 // and compresses one 16-row block at a time, so the write needs a few blocks beyond the image,
 // whatever its size (no strip or full-size copy).
 #include "render/io/exr_module.h"
+#include "surfaces/module_entry.h"
 
 #include <Imath/ImathBox.h>
 #include <Imath/ImathVec.h>
@@ -170,9 +171,5 @@ class Module final : public ExrModule {
 
 // The module's one entry point (render/io/exr_module.h): the version it was built with, and its
 // ExrModule, a function-local static alive until the process ends.
-extern "C" __attribute__((visibility("default"))) patchlight::ExrModule* patchlight_exr_module(
-    int* version) {
-  static patchlight::Module module;
-  if (version) *version = patchlight::kExrModuleVersion;
-  return &module;
-}
+PATCHLIGHT_MODULE_ENTRY(patchlight_exr_module, patchlight::kExrModuleEntry, patchlight::ExrModule,
+                        patchlight::Module, patchlight::kExrModuleVersion)

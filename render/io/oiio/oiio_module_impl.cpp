@@ -4,6 +4,7 @@
 // render/io/image_encode.h), and exports one symbol, patchlight_oiio_module.
 #include "render/io/image_encode.h"
 #include "render/io/oiio_module.h"
+#include "surfaces/module_entry.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -432,9 +433,5 @@ class Module final : public OiioModule {
 
 // The module's one entry point (render/io/oiio_module.h): the version it was built with, and its
 // OiioModule, a function-local static alive until the process ends.
-extern "C" __attribute__((visibility("default"))) patchlight::OiioModule* patchlight_oiio_module(
-    int* version) {
-  static patchlight::Module module;
-  if (version) *version = patchlight::kOiioModuleVersion;
-  return &module;
-}
+PATCHLIGHT_MODULE_ENTRY(patchlight_oiio_module, patchlight::kOiioModuleEntry,
+                        patchlight::OiioModule, patchlight::Module, patchlight::kOiioModuleVersion)
