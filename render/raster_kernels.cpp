@@ -76,6 +76,7 @@ struct Broadcast {
   using VU = hn::Vec<hn::RebindToUnsigned<D>>;
   V bA, bB, cA, cB, z0, dzB, dzC, u0, duB, duC, v0, dvB, dvC, one, slack;
   VU id, tri;
+  Broadcast() = default;  // unused: the pixels have no vector of this width
   Broadcast(D d, const Micropolygon& m)
       : bA(hn::Set(d, m.bA)),
         bB(hn::Set(d, m.bB)),
@@ -141,17 +142,19 @@ HWY_INLINE void CoverVectors(D d, const Broadcast<D>& b, const Micropolygon& m,
 using DFull = hn::ScalableTag<float>;
 using DQuarter = hn::CappedTag<float, 4>;  // what is left of a pixel after the full vectors
 
-// Rasterizes one micropolygon (index t) into the pixels [i0,i1]×[j0,j1] of the tile.
-template <bool kTrimmed>
+// Rasterizes one micropolygon (index t) into the pixels [i0,i1]×[j0,j1] of the tile. kFull:
+// a pixel holds at least one whole vector of samples; kQuarters: it has 4-lane vectors left
+// after the whole ones. Each kind of vector gets the micropolygon's constants only when the
+// pixel has some (a 4-spp pixel never fills a 16-lane vector, 16 spp leaves no quarters).
+template <bool kTrimmed, bool kFull, bool kQuarters>
 HWY_INLINE void CoverMicropolygon(const Micropolygon& m, const TileSamples& ts, int i0, int i1,
                                   int j0, int j1, float ax, float ay, const PixelBuffers& base) {
   const SampleRegion& r = ts.region;
   const int spp = r.SamplesPerPixel();
   const DFull d;
   const DQuarter d4;
-  const Broadcast<DFull> b(d, m);
-  const Broadcast<DQuarter> b4(d4, m);
-  const bool quarters = hn::Lanes(d) > hn::Lanes(d4);
+  const Broadcast<DFull> b = kFull ? Broadcast<DFull>(d, m) : Broadcast<DFull>();
+  const Broadcast<DQuarter> b4 = kQuarters ? Broadcast<DQuarter>(d4, m) : Broadcast<DQuarter>();
   // Per pixel, the largest value each barycentric takes over the pixel's square: a linear
   // function peaks at a corner, at offset (max(0,∂x), max(0,∂y)) from the pixel origin.
   // A pixel where one of them stays below −slack holds no covered sample.
@@ -176,11 +179,26 @@ HWY_INLINE void CoverMicropolygon(const Micropolygon& m, const TileSamples& ts, 
                            base.ids + k,
                            base.tris ? base.tris + k : nullptr};
       int s = 0;
-      CoverVectors<kTrimmed>(d, b, m, p, pdx, pdy, s, spp);
-      if (quarters) CoverVectors<kTrimmed>(d4, b4, m, p, pdx, pdy, s, spp);
+      if constexpr (kFull) CoverVectors<kTrimmed>(d, b, m, p, pdx, pdy, s, spp);
+      if constexpr (kQuarters) CoverVectors<kTrimmed>(d4, b4, m, p, pdx, pdy, s, spp);
       for (; s < spp; ++s) SampleCoverage<kTrimmed>(m, p, pdx, pdy, s);
     }
   }
+}
+
+// CoverMicropolygon with the vector widths a pixel of `spp` samples uses.
+template <bool kTrimmed>
+HWY_INLINE void CoverWithWidths(bool full, bool quarters, const Micropolygon& m,
+                                const TileSamples& ts, int i0, int i1, int j0, int j1, float ax,
+                                float ay, const PixelBuffers& base) {
+  if (full && quarters)
+    CoverMicropolygon<kTrimmed, true, true>(m, ts, i0, i1, j0, j1, ax, ay, base);
+  else if (full)
+    CoverMicropolygon<kTrimmed, true, false>(m, ts, i0, i1, j0, j1, ax, ay, base);
+  else if (quarters)
+    CoverMicropolygon<kTrimmed, false, true>(m, ts, i0, i1, j0, j1, ax, ay, base);
+  else
+    CoverMicropolygon<kTrimmed, false, false>(m, ts, i0, i1, j0, j1, ax, ay, base);
 }
 
 int64_t RasterizeChunkImpl(const DicedPatch& patch, const MicropolygonChunk& c, uint32_t id,
@@ -195,6 +213,11 @@ int64_t RasterizeChunkImpl(const DicedPatch& patch, const MicropolygonChunk& c, 
                           ts.v.data(),
                           ts.id.data(),
                           ts.tri.empty() ? nullptr : ts.tri.data()};
+  // Whole vectors per pixel, then 4-lane ones for what is left (CoverVectors' loops).
+  const int spp = r.SamplesPerPixel();
+  const int lanes = int(hn::Lanes(DFull())), quarter = int(hn::Lanes(DQuarter()));
+  const bool full = spp >= lanes;
+  const bool quarters = lanes > quarter && spp % lanes >= quarter;
   int64_t touched = 0;
   for (uint32_t t = c.first; t < c.first + c.count; ++t) {
     const auto& tri = patch.triangles[t];
@@ -241,9 +264,9 @@ int64_t RasterizeChunkImpl(const DicedPatch& patch, const MicropolygonChunk& c, 
     if (c.trimmed && patch.trimBand[t] >= 0.0f) {
       m.trim = patch.trim;
       m.band = patch.trimBand[t];
-      CoverMicropolygon<true>(m, ts, i0, i1, j0, j1, A.x, A.y, base);
+      CoverWithWidths<true>(full, quarters, m, ts, i0, i1, j0, j1, A.x, A.y, base);
     } else {
-      CoverMicropolygon<false>(m, ts, i0, i1, j0, j1, A.x, A.y, base);
+      CoverWithWidths<false>(full, quarters, m, ts, i0, i1, j0, j1, A.x, A.y, base);
     }
   }
   return touched;
