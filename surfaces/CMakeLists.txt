@@ -34,6 +34,7 @@ target_sources(surfaces PRIVATE
 target_sources(surfaces PRIVATE
   obj_cage_reader.cpp
   subdivision_surface.cpp
+  subdivision_cage.cpp  # the cage in OpenSubdiv's terms: its checks and its Far refiner
   subdivision_pieces.cpp  # Far's adaptive patches as Bézier pieces, checked against Bfr
 )
 
