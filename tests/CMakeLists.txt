@@ -56,6 +56,7 @@ target_sources(unit_tests PRIVATE
 target_sources(unit_tests PRIVATE
   obj_cage_reader_test.cpp
   subdivision_surface_test.cpp
+  subdivision_surface_faces_test.cpp
   subdivision_bezier_test.cpp  # regular faces through the Bézier kernels, against Bfr
   subdivision_pieces_test.cpp  # the other quads through their Far pieces, against Bfr
 )
