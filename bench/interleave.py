@@ -14,12 +14,12 @@ COMMAND is run by the shell, its output discarded; a command that fails stops th
 
     # the start-up of two builds (docs/performance.md, "Highway's and Open MPI's libraries")
     bench/interleave.py --runs 31 \\
-        "before=/tmp/old/patchlight render --size 64x36 -o /tmp/a.png" \\
-        "after=build/release/patchlight render --size 64x36 -o /tmp/b.png"
+        "before=../old/build/release/patchlight render --size 64x36 -o a.png" \\
+        "after=build/release/patchlight render --size 64x36 -o b.png"
     # two cores against one (issue 16's target: 1.9x for the whole process at 1280x720)
     bench/interleave.py --runs 15 \\
-        "1-thread=build/release/patchlight render --size 1280x720 --threads 1 -o /tmp/a.png" \\
-        "2-threads=build/release/patchlight render --size 1280x720 --threads 2 -o /tmp/b.png"
+        "1-thread=build/release/patchlight render --size 1280x720 --threads 1 -o a.png" \\
+        "2-threads=build/release/patchlight render --size 1280x720 --threads 2 -o b.png"
 """
 
 import argparse
