@@ -154,12 +154,17 @@ ImageMetadata Metadata(const ResolvedRender& render, const CameraDesc& usedCamer
   return metadata;
 }
 
+// The threads a render uses: `requested`, or with 0 the cores this process was given
+// (mpirun's binding, taskset, a batch system's cgroup).
+int RenderThreads(int requested) {
+  return requested > 0 ? requested : AllowedCores();
+}
+
 // Renders, with a progress bar on stderr for renders over a second when it is a terminal and
 // not --quiet.
 RenderResult RenderImage(const ResolvedRender& render, bool quiet, std::string* error) {
   RenderOptions options = render.options;
-  // On the cores this process was given (mpirun's binding, taskset, a batch system's cgroup).
-  if (options.threads == 0) options.threads = AllowedCores();
+  options.threads = RenderThreads(options.threads);
   ProgressBar progress("rendering", !quiet && ProgressBar::StderrIsTerminal());
   options.progress = [&progress](int done, int total) { progress.Update(done, total); };
   RenderResult result = Render(render.scene, options, error);
@@ -172,7 +177,7 @@ RenderResult RenderImage(const ResolvedRender& render, bool quiet, std::string* 
 RenderResult RenderOnRanks(MpiSession& session, const ResolvedRender& render,
                            const RenderArgs& args, double loadSeconds, std::string* error) {
   RenderOptions options = render.options;
-  if (options.threads == 0) options.threads = AllowedCores();
+  options.threads = RenderThreads(options.threads);
   SharedRender shared = RenderSharedTiles(session, render.scene, options,
                                           *ParseWorkAssignment(args.mpiTiles), loadSeconds, error);
   if (shared.result && session.Rank() == 0 && !args.quiet)
@@ -309,9 +314,8 @@ int RunRender(const RenderArgs& args) {
   settings.Overlay(*commandLine);
   // Loading runs in parallel too (a subdivision cage's pieces and Bfr surfaces): on no more
   // threads than the render will use.
-  const tbb::global_control threadLimit(
-      tbb::global_control::max_allowed_parallelism,
-      std::size_t(settings.threads.value_or(0) > 0 ? *settings.threads : AllowedCores()));
+  const tbb::global_control threadLimit(tbb::global_control::max_allowed_parallelism,
+                                        std::size_t(RenderThreads(settings.threads.value_or(0))));
 
   // 2. The models, once for every frame; CAD files with coloured faces become one object per
   // colour (samples/cli_cad_colors.h).
