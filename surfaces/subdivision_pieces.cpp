@@ -394,6 +394,16 @@ void SubdivisionPieces::EvaluateBSpline(const Part& part,
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
 }
 
+void SubdivisionPieces::EvaluateSingle(const Part& part, const Far::PatchTable::PatchHandle& handle,
+                                       const Piece& piece, glm::dvec2 uv, glm::dvec2 st,
+                                       double scale, double lengthScale, SurfaceSample& out,
+                                       SecondDerivatives* second) const {
+  if (piece.gregory >= 0)
+    EvaluateGregory(part, handle, piece.gregory, uv, st, scale, lengthScale, out, second);
+  else
+    EvaluateBSpline(part, handle, piece.boundary, uv, st, scale, lengthScale, out, second);
+}
+
 // The piece of each point, remembered from the point before: a batch of samples mostly lies
 // in one piece. The test is FindPatch's own: its quadtree sends a coordinate equal to a median
 // to the upper half, so a piece holds [lo, hi) in u and v, and hi = 1 holds 1 too. Every bound
@@ -480,11 +490,8 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
   assert(out.size() == st.size() && (second.empty() || second.size() == st.size()));
   const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
                           const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
-    SecondDerivatives* d2 = second.empty() ? nullptr : &second[k];
-    if (piece.gregory >= 0)
-      EvaluateGregory(part, h, piece.gregory, uv, s, scale, lengthScale, out[k], d2);
-    else
-      EvaluateBSpline(part, h, piece.boundary, uv, s, scale, lengthScale, out[k], d2);
+    EvaluateSingle(part, h, piece, uv, s, scale, lengthScale, out[k],
+                   second.empty() ? nullptr : &second[k]);
   };
   const auto run = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv, std::size_t k0,
                        double d1) {
@@ -503,10 +510,7 @@ void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, g
   const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
                           const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
     SurfaceSample o;
-    if (piece.gregory >= 0)
-      EvaluateGregory(part, h, piece.gregory, uv, s, scale, lengthScale, o, nullptr);
-    else
-      EvaluateBSpline(part, h, piece.boundary, uv, s, scale, lengthScale, o, nullptr);
+    EvaluateSingle(part, h, piece, uv, s, scale, lengthScale, o, nullptr);
     WriteSampleRows(o, rows + k, stride);
   };
   // P, N and normalDefined do not depend on the scale of the derivatives.

@@ -141,6 +141,10 @@ class SubdivisionPieces {
   void EvaluateGregory(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int gregory, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
+  // One point of a Gregory or deep piece (VisitPieces' single), by the piece's own basis.
+  void EvaluateSingle(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
+                      const Piece& piece, glm::dvec2 uv, glm::dvec2 st, double scale,
+                      double lengthScale, SurfaceSample& out, SecondDerivatives* second) const;
 
   std::vector<Part> parts_;
   std::vector<int> facePtex_;                 // base face → its ptex face, −1 if not covered

@@ -64,11 +64,15 @@ struct FaceRecord {
 
 namespace {
 
-// Where a patch of a pieces face starts in the face's (u,v): its quadrant's corner (the
-// quadrant is (u,v) = corner + ½(s,t)), or the origin for a whole face.
-glm::dvec2 QuadrantOrigin(const FaceRecord& rec, SubdivisionPatchFace pf) {
-  return rec.quadrants ? glm::dvec2(kQuadrantOrigin[pf.subFace][0], kQuadrantOrigin[pf.subFace][1])
-                       : glm::dvec2(0.0);
+// Where a patch of a pieces face lies in the face's (u,v): (u,v) = origin + scale·(s,t), its
+// quadrant's corner and ½, or the whole face.
+struct PatchPlace {
+  glm::dvec2 origin{0.0};
+  double scale = 1.0;
+};
+PatchPlace PlaceInFace(const FaceRecord& rec, SubdivisionPatchFace pf) {
+  if (!rec.quadrants) return {};
+  return {glm::dvec2(kQuadrantOrigin[pf.subFace][0], kQuadrantOrigin[pf.subFace][1]), 0.5};
 }
 
 // True when quad `f` is a uniform bicubic B-spline patch of its 16-point 1-ring, untouched by
@@ -454,8 +458,8 @@ void SubdivisionSurface::Evaluate(int patch, std::span<const glm::dvec2> uv,
     return;
   }
   if (rec.pieces) {  // Far's pieces; quadrant k is (u,v) = its corner + ½(s,t)
-    impl_->pieces->Evaluate(pf.face, uv, QuadrantOrigin(rec, pf), rec.quadrants ? 0.5 : 1.0,
-                            rec.lengthScale, out, second);
+    const PatchPlace place = PlaceInFace(rec, pf);
+    impl_->pieces->Evaluate(pf.face, uv, place.origin, place.scale, rec.lengthScale, out, second);
     return;
   }
   for (std::size_t k = 0; k < uv.size(); ++k) {
@@ -472,8 +476,9 @@ void SubdivisionSurface::EvaluateRows(int patch, std::span<const glm::dvec2> uv,
   if (!rec.bezier.empty()) {
     rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].EvaluateRows(uv, rows, stride);
   } else if (rec.pieces) {
-    impl_->pieces->EvaluateRows(pf.face, uv, QuadrantOrigin(rec, pf), rec.quadrants ? 0.5 : 1.0,
-                                rec.lengthScale, rows, stride);
+    const PatchPlace place = PlaceInFace(rec, pf);
+    impl_->pieces->EvaluateRows(pf.face, uv, place.origin, place.scale, rec.lengthScale, rows,
+                                stride);
   } else {
     PatchSet::EvaluateRows(patch, uv, rows, stride);
   }
