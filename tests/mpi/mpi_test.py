@@ -41,15 +41,17 @@ class Runner:
                                                                        np_flag, preflags)
         self.failures = []
 
-    def run(self, args, ranks=None):
+    def run(self, args, ranks=None, env=None, check=True):
+        """`args` under `ranks` ranks (none: a plain process); a failure ends the test unless
+        `check` is false."""
         cmd = ([self.mpiexec, self.np_flag, str(ranks)] + self.preflags if ranks else []) + args
-        done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-        if done.returncode != 0:
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+        if check and done.returncode != 0:
             sys.exit(f"{' '.join(cmd)}: exit {done.returncode}:\n{done.stdout}{done.stderr}")
         return done
 
-    def patchlight_run(self, args, ranks=None):
-        return self.run([self.patchlight] + args, ranks)
+    def patchlight_run(self, args, ranks=None, env=None, check=True):
+        return self.run([self.patchlight] + args, ranks, env, check)
 
     def expect(self, condition, message):
         if not condition:
@@ -191,13 +193,11 @@ def case_module(r, tmp):
     missing = os.path.join(tmp, "no_such_module.so")
     env = dict(os.environ, PATCHLIGHT_MPI_MODULE=missing)
     out = os.path.join(tmp, "plain.png")
-    done = subprocess.run([r.patchlight, "render"] + SCENE + ["-o", out], env=env,
-                          capture_output=True, text=True, timeout=120)
+    done = r.patchlight_run(["render"] + SCENE + ["-o", out], env=env, check=False)
     r.expect(done.returncode == 0 and os.path.exists(out),
              f"a plain run looked for the MPI module: exit {done.returncode}\n{done.stderr}")
     out = os.path.join(tmp, "launched.png")
-    cmd = [r.mpiexec, r.np_flag, "2"] + r.preflags + [r.patchlight, "render"] + SCENE + ["-o", out]
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+    done = r.patchlight_run(["render"] + SCENE + ["-o", out], 2, env=env, check=False)
     lines = [l for l in done.stderr.splitlines() if l.startswith("patchlight:")]
     r.expect(done.returncode != 0, f"mpirun without the module exited 0:\n{done.stderr}")
     # mpirun ends the job when the first rank exits, so the other may not get to print.
