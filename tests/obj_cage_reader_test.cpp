@@ -1,5 +1,7 @@
 #include "surfaces/obj_cage_reader.h"
 
+#include "tests/subdiv_test_data.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -52,12 +54,7 @@ TEST(ObjCageReader, ReadsOpenSubdivShapeWithCreases) {
 }
 
 TEST(ObjCageReader, EveryTestShapeLoads) {
-  for (const char* name :
-       {"bilinear_cube", "catmark_car", "catmark_chaikin1", "catmark_cube", "catmark_cube_corner0",
-        "catmark_cube_creases0", "catmark_dart_edgecorner", "catmark_edgecorner",
-        "catmark_gregory_test1", "catmark_pyramid", "catmark_torus", "catmark_xord_boundary",
-        "catmark_xord_interior", "loop_cube", "loop_cube_creases0", "loop_icosahedron",
-        "loop_triangle_edgecorner"}) {
+  for (const std::string& name : kAllShapes) {
     std::string error;
     auto cage = ReadObjCageFile(kDataDir + name + ".obj", error);
     EXPECT_TRUE(cage) << name << ": " << error;

@@ -21,6 +21,17 @@ inline ObjCage LoadCage(const std::string& name) {
   return cage ? *cage : ObjCage{};
 }
 
+/// Every shape there: bilinear, Catmull-Clark and Loop.
+inline const std::vector<std::string> kAllShapes{"bilinear_cube",           "catmark_car",
+                                                 "catmark_chaikin1",        "catmark_cube",
+                                                 "catmark_cube_corner0",    "catmark_cube_creases0",
+                                                 "catmark_dart_edgecorner", "catmark_edgecorner",
+                                                 "catmark_gregory_test1",   "catmark_pyramid",
+                                                 "catmark_torus",           "catmark_xord_boundary",
+                                                 "catmark_xord_interior",   "loop_cube",
+                                                 "loop_cube_creases0",      "loop_icosahedron",
+                                                 "loop_triangle_edgecorner"};
+
 /// Every Catmull-Clark shape there.
 inline const std::vector<std::string> kCatmarkShapes{
     "catmark_car",          "catmark_chaikin1",      "catmark_cube",

@@ -371,12 +371,7 @@ TEST(SubdivisionSurface, GregoryCornerDerivativesAreBfrsApproximation) {
 TEST(SubdivisionSurface, EveryShapeEvaluatesToUnitPerpendicularNormals) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (const char* name :
-       {"bilinear_cube", "catmark_car", "catmark_chaikin1", "catmark_cube", "catmark_cube_corner0",
-        "catmark_cube_creases0", "catmark_dart_edgecorner", "catmark_edgecorner",
-        "catmark_gregory_test1", "catmark_pyramid", "catmark_torus", "catmark_xord_boundary",
-        "catmark_xord_interior", "loop_cube", "loop_cube_creases0", "loop_icosahedron",
-        "loop_triangle_edgecorner"}) {
+  for (const std::string& name : kAllShapes) {
     auto s = Load(name);
     ASSERT_TRUE(s) << name;
     ASSERT_GT(s->NumPatches(), 0) << name;
