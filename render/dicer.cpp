@@ -362,9 +362,11 @@ Bounds3 SceneWorldBounds(const Scene& scene) {
 }
 
 DiceOptions RenderDiceOptions(const Bounds3& world, const glm::dvec3& eye, double shadingRate,
-                              int filterMargin) {
+                              int strata, int filterMargin) {
   DiceOptions dice;
   dice.shadingRate = shadingRate;
+  dice.flatness = kFlatnessPerSampleSpacing / std::max(strata, 1);
+  dice.trimBand = 2.5 * dice.flatness;
   dice.margin = filterMargin + 1.0;
   const double sceneScale = glm::length(eye - world.Center()) + glm::length(world.Diagonal());
   dice.nearDepth = 1e-6 * std::max(sceneScale, 1e-12);

@@ -39,7 +39,8 @@ struct DiceOptions {
   /// Largest distance, in pixels, a micropolygon edge may stray from the projected surface
   /// curve (estimated from the curve's second differences); ≤ 0 turns the criterion off. It
   /// bounds the silhouette's error and how far a sample's interpolated (u,v) lands from the
-  /// surface point under it, whatever the shading rate.
+  /// surface point under it, whatever the shading rate. Renders set it from their sample
+  /// count (RenderDiceOptions); 0.02 is their value at 16 spp.
   double flatness = 0.02;
   int maxRate = 256;        ///< cap per edge and per inner direction
   double nearDepth = 1e-6;  ///< vertices nearer than this are "behind the eye"
@@ -54,8 +55,8 @@ struct DiceOptions {
   /// Crack-free too: neighbours agree on every rate trivially.
   int uniformRate = 0;
   /// How far, in pixels, the kept side of a trim curve extends past it (see the principles):
-  /// 2.5 × the default flatness, covering a neighbour's chord error, this face's own and
-  /// float rounding. Capped per micropolygon at half its size in (U,V), so grazing views do
+  /// 2.5 × the flatness, covering a neighbour's chord error, this face's own and float
+  /// rounding. Capped per micropolygon at half its size in (U,V), so grazing views do
   /// not smear it. 0: exact trims (a sliver may open along shared trim edges).
   double trimBand = 0.05;
 };
@@ -137,12 +138,25 @@ bool CullPatch(const PatchSet& surface, int patch, const glm::dmat4& worldFromOb
 /// The world-space box of every object's bounds (each non-empty box's 8 corners placed).
 Bounds3 SceneWorldBounds(const Scene& scene);
 
+/// The outline tolerance a render dices to, as a fraction of the spacing between its samples
+/// (1/strata px for strata × strata samples per pixel): 0.02 px at the default 16 spp, 0.04 px
+/// at 4 spp, 0.01 px at 64 spp. An outline off by e px misclassifies the samples within e of
+/// the true silhouette, which moves an edge pixel's coverage by about e whatever the sample
+/// count, while the jittered samples' own error at an edge shrinks as the count grows. Tied to
+/// the spacing, the dicing's share of the coverage error stays about the same at every count:
+/// 0.4–0.7 of the sampling's RMS from 1 to 64 spp (RenderInvariantsTest.
+/// OutlineErrorStaysUnderTheSamplingError). The fixed 0.02 px used before gave 0.18 at 1 spp
+/// and 0.34 at 4 (dicing finer than the samples can show) and 1.1 at 64 (the dicing then
+/// limited the edges).
+inline constexpr double kFlatnessPerSampleSpacing = 0.08;
+
 /// The DiceOptions a render uses (Render's set-up; the tests derive theirs here too): the
-/// shading rate, a cull margin of the filter margin + 1 px, and a near limit of 1e-6 × the
-/// scene's scale (eye to `world`'s centre plus its diagonal), so that it means "at the eye",
-/// not a clipping plane.
+/// shading rate, the flatness kFlatnessPerSampleSpacing / strata and a trim band 2.5 times
+/// that, a cull margin of the filter margin + 1 px, and a near limit of 1e-6 × the scene's
+/// scale (eye to `world`'s centre plus its diagonal), so that it means "at the eye", not a
+/// clipping plane.
 DiceOptions RenderDiceOptions(const Bounds3& world, const glm::dvec3& eye, double shadingRate,
-                              int filterMargin);
+                              int strata, int filterMargin);
 
 /// Dices and projects one patch. Returns false (and leaves `out` empty) when it is culled: out
 /// of view, or trimmed away (its whole domain, grown by 1/16 against the keep-side band, lies

@@ -5,7 +5,8 @@
 // moves (u,v) to the surface point that projects exactly onto the target, so the normal, the
 // lighting and the depth are those of the true surface under the sample (with per-pixel
 // shading: under the mean position of the patch's samples in the pixel). Coverage still comes
-// from the micropolygons, whose outline the dicer keeps within 0.02 px of the surface's.
+// from the micropolygons, whose outline the dicer keeps within 0.08 of the sample spacing of the
+// surface's (0.02 px at 16 spp).
 #pragma once
 
 #include "render/camera.h"

@@ -5,7 +5,9 @@
 #include "surfaces/mesh_normal_source.h"
 #include "surfaces/mesh_normals.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -143,6 +145,9 @@ struct RenderOptions {
   /// pixels equal the frame's, bit for bit: camera, dicing, culling, tiles and filter margins
   /// are the whole frame's. Unset: the whole frame.
   std::optional<PixelRegion> region{};
+
+  /// Strata per pixel edge: samplesPerPixel rounded to the nearest square, strata² samples.
+  int Strata() const { return std::max(1, int(std::lround(std::sqrt(double(samplesPerPixel))))); }
 };
 
 }  // namespace patchlight

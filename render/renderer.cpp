@@ -129,7 +129,7 @@ struct TileWorkspace {
 
 std::string DescribeRender(const RenderOptions& o) {
   std::ostringstream s;
-  const int strata = std::max(1, int(std::lround(std::sqrt(double(o.samplesPerPixel)))));
+  const int strata = o.Strata();
   s << "patchlight render: mode " << RenderModeName(o.mode) << ", " << o.width << "x" << o.height
     << ", " << strata * strata << " samples/pixel, filter " << o.filter;
   if (o.filterWidth > 0.0f) s << " width " << o.filterWidth;
@@ -184,9 +184,9 @@ bool SetUp(const Scene& scene, const RenderOptions& options, Setup* s, std::stri
   if (s->lights.empty() && scene.autoLights) s->lights = DefaultLights(s->cameraDesc, bounds);
   if (!MakeShadingSetup(scene, *s->camera, options, s->lights, &s->shading, error)) return false;
 
-  s->strata = std::max(1, int(std::lround(std::sqrt(double(options.samplesPerPixel)))));
+  s->strata = options.Strata();
   s->margin = s->filter.Margin();
-  s->dice = RenderDiceOptions(bounds, s->cameraDesc.eye, options.shadingRate, s->margin);
+  s->dice = RenderDiceOptions(bounds, s->cameraDesc.eye, options.shadingRate, s->strata, s->margin);
   s->nearDepth = float(s->dice.nearDepth);
   return true;
 }

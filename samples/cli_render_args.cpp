@@ -132,8 +132,9 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* args) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--shading-rate", args->shadingRate,
                   "Longest micropolygon edge in pixels (default 4); edges are split further "
-                  "until they stay within 0.02 px of the surface's outline. Micropolygons decide "
-                  "visibility only: shading is at the exact (u,v) either way")
+                  "until they stay within 0.08 of the sample spacing of the surface's outline "
+                  "(0.02 px at 16 spp, 0.04 px at 4). Micropolygons decide visibility only: "
+                  "shading is at the exact (u,v) either way")
       ->check(CLI::Range(0.05, 64.0));
   cmd->add_option("--shade", args->shade,
                   "How often to light the exact-normal modes (phong, normals): per-sample, every "

@@ -72,7 +72,7 @@ Scene OneObject(std::shared_ptr<const PatchSet> surface, const CameraDesc& camer
 // The DiceOptions Render derives from its options (dicer.h's RenderDiceOptions).
 DiceOptions RenderDiceOptions(const Scene& scene, const RenderOptions& opt, int filterMargin) {
   return patchlight::RenderDiceOptions(SceneWorldBounds(scene), scene.camera.eye, opt.shadingRate,
-                                       filterMargin);
+                                       opt.Strata(), filterMargin);
 }
 
 // Every object diced with `dice` (culled patches dropped, as Render does) and rasterized into
@@ -98,7 +98,7 @@ void DiceAndRasterize(const Scene& scene, const Camera& camera, const RenderOpti
   region.x0 = region.y0 = -margin;
   region.width = opt.width + 2 * margin;
   region.height = opt.height + 2 * margin;
-  region.strata = std::max(1, int(std::lround(std::sqrt(double(opt.samplesPerPixel)))));
+  region.strata = opt.Strata();
   // Render's order, nearest first, and its occlusion culling (off with the view culling).
   std::vector<DicedPatch> ordered;
   for (const uint32_t i : FrontToBack(out->diced)) ordered.push_back(std::move(out->diced[i]));
@@ -670,6 +670,53 @@ TEST(RenderInvariantsTest, AdaptiveDicingAgreesWithUniformDicing) {
       EXPECT_LT(maxAlpha, 0.15) << "case " << c << " view " << view;
       EXPECT_LT(meanAlpha, 2e-3) << "case " << c << " view " << view;
     }
+  }
+}
+
+TEST(RenderInvariantsTest, OutlineErrorStaysUnderTheSamplingError) {
+  // RenderDiceOptions keeps the micropolygons' outline within kFlatnessPerSampleSpacing of the
+  // sample spacing of the surface's (dicer.h): coarser at low sample counts, where the jitter's
+  // own error at an edge is larger. Per sample count, over random views of the teapot small
+  // in the frame (patches a few pixels across, where the flatness sets the rates): the
+  // coverage's error from the dicing (RMS of alpha against the same samples diced 8 times
+  // flatter) must stay a small part of the sampling's (RMS of alpha between two seeds, / √2
+  // for the two independent draws).
+  auto teapot = Load("builtin:teapot");
+  ASSERT_TRUE(teapot);
+  constexpr int kSize = 64, kViews = 6;
+  for (const int spp : {1, 4, 16, 64}) {
+    std::mt19937 rng(9000 + spp);
+    double dicing = 0.0, sampling = 0.0;
+    for (int view = 0; view < kViews; ++view) {
+      const Scene scene =
+          OneObject(teapot, RandomView(rng, glm::dvec3(0.25, 0.0, 1.5), 12.0, 20.0, 0.5));
+      RenderOptions opt{.width = kSize, .height = kSize, .samplesPerPixel = spp};
+      opt.seed = uint32_t(view);
+      FilterTable filter;
+      std::string error;
+      ASSERT_TRUE(FilterTable::Create(opt.filter, opt.filterWidth, &filter, &error)) << error;
+      DiceOptions dice = RenderDiceOptions(scene, opt, filter.Margin());
+      const Image image = RenderWithDice(scene, opt, dice);
+      dice.flatness /= 8.0;
+      const Image flatter = RenderWithDice(scene, opt, dice);
+      opt.seed += 1000;
+      const Image reseeded = Render(scene, opt, &error).image;
+      ASSERT_EQ(reseeded.width, kSize) << error;
+      for (size_t i = 3; i < image.rgba.size(); i += 4) {
+        dicing += std::pow(image.rgba[i] - flatter.rgba[i], 2);
+        sampling += std::pow(image.rgba[i] - reseeded.rgba[i], 2) / 2.0;
+      }
+    }
+    const double ratio = std::sqrt(dicing / sampling);
+    RecordProperty(
+        "spp" + std::to_string(spp),
+        std::to_string(std::sqrt(dicing / (kViews * kSize * kSize))) + " " + std::to_string(ratio));
+    // Measured over four sets of views: 0.36–0.48 at 1 spp, 0.36–0.47 at 4, 0.48–0.58 at 16
+    // and 0.64–0.70 at 64 (the jitter's error falls a little faster than the spacing, see
+    // dicer.h). Below 1 the dicing is not what limits an edge's accuracy; 0.85 leaves room for
+    // the views' spread. The fixed 0.02 px used before at every count: 0.18, 0.34, 0.52, 1.10.
+    EXPECT_GT(sampling, 0.0);
+    EXPECT_LT(ratio, 0.85) << spp << " spp";
   }
 }
 

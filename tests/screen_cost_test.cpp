@@ -83,7 +83,7 @@ Image EagerUnculled(const Scene& scene, const RenderOptions& opt, int64_t* micro
   const Camera camera(scene.camera, opt.width, opt.height);
   // Render's DiceOptions (dicer.h's RenderDiceOptions): its near limit scales with the scene.
   DiceOptions dice = RenderDiceOptions(SceneWorldBounds(scene), scene.camera.eye, opt.shadingRate,
-                                       filter.Margin());
+                                       opt.Strata(), filter.Margin());
   dice.cull = false;
   std::vector<DicedPatch> diced;
   *micropolygons = 0;
@@ -102,7 +102,7 @@ Image EagerUnculled(const Scene& scene, const RenderOptions& opt, int64_t* micro
                  .y0 = -m,
                  .width = opt.width + 2 * m,
                  .height = opt.height + 2 * m,
-                 .strata = int(std::lround(std::sqrt(double(opt.samplesPerPixel))))},
+                 .strata = opt.Strata()},
                 opt.seed);
   samples.occlusionCulling = false;
   std::vector<const DicedPatch*> patches;

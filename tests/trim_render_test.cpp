@@ -259,6 +259,14 @@ TEST(TrimRenderTest, ClosedSolidOfTrimmedFacesHasNoPinholes) {
                     << view.eye.z;
     gaps += g;
     checked += c;
+    // A 1-spp render's dicing (RenderDiceOptions): an outline 4 times coarser, and a band 4
+    // times wider with it.
+    const DiceOptions coarse{.flatness = kFlatnessPerSampleSpacing,
+                             .trimBand = 2.5 * kFlatnessPerSampleSpacing};
+    int64_t coarseChecked = 0;
+    EXPECT_EQ(BoredBoxGaps(*box, view, coarse, &coarseChecked), 0)
+        << "background inside the solid at 1 spp's flatness, eye " << view.eye.x << ","
+        << view.eye.y << "," << view.eye.z;
     exactGaps += BoredBoxGaps(*box, view, DiceOptions{.trimBand = 0.0}, &exactChecked);
   }
   EXPECT_GT(checked, 200000);  // the views saw the solid

@@ -161,7 +161,7 @@ std::vector<ImageAttribute> RenderAttributes(const RenderOptions& o, const Camer
   auto add = [&](const char* name, decltype(ImageAttribute::value) value) {
     a.push_back({std::string("patchlight:") + name, std::move(value)});
   };
-  const int strata = std::max(1, int(std::lround(std::sqrt(double(o.samplesPerPixel)))));
+  const int strata = o.Strata();
   add("mode", std::string(RenderModeName(o.mode)));
   add("width", o.width);
   add("height", o.height);
