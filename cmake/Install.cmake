@@ -76,7 +76,8 @@ set(PATCHLIGHT_PUBLIC_HEADERS
   surfaces/surface.h surfaces/tessellation.h surfaces/trim_curve.h surfaces/trim_domain.h
   surfaces/trim_map.h surfaces/trim_patch_set.h
   shading/materials.h shading/phong.h
-  render/camera.h render/image.h render/limits.h render/options.h render/renderer.h
+  render/camera.h render/image.h render/limits.h render/options.h render/pixel_allocator.h
+  render/renderer.h
   render/scene/scene.h render/scene/framing.h render/scene/render_settings.h
   render/scene/scene_file.h render/scene/camera_path.h
   render/io/image_io.h

@@ -6,17 +6,24 @@
 // window of OpenEXR.
 #pragma once
 
+#include "render/pixel_allocator.h"
+
 #include <cstddef>
 #include <string>
 #include <vector>
 
 namespace patchlight {
 
+/// Floats of an image (render/pixel_allocator.h).
+using PixelBuffer = std::vector<float, PixelAllocator<float>>;
+
 /// A linear float RGBA image, premultiplied by alpha (alpha = coverage), rows top to bottom.
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<float> rgba;  ///< width·height·4
+  /// width·height·4. Its allocator (render/pixel_allocator.h) leaves a fresh buffer's pages
+  /// untouched: sized, it reads 0 and costs nothing until written.
+  PixelBuffer rgba;
   /// AOV channel names (render/aov.h), empty unless RenderOptions::aovs asked for some.
   std::vector<std::string> aovChannels{};
   /// AOV values, interleaved per pixel: aov[(y·width + x)·aovChannels.size() + c].

@@ -29,28 +29,10 @@
 #include <optional>
 #include <sstream>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 #include <time.h>
 
 namespace patchlight {
 namespace {
-
-// Asks the kernel to back [data, data + bytes) with 2 MB pages where it can (transparent huge
-// pages, Linux): a float image of tens of megabytes otherwise takes thousands of first-touch
-// page faults with 4 KB pages, a visible share of a short render. Only a hint.
-void AdviseHugePages(void* data, size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
 
 using Clock = std::chrono::steady_clock;
 
@@ -263,9 +245,8 @@ ValueRange TilePass(const Scene& scene, const RenderOptions& options, const Setu
     image.fullHeight = height;
   }
   const size_t pixels = size_t(image.width) * image.height;
-  image.rgba.reserve(pixels * 4);
-  AdviseHugePages(image.rgba.data(), image.rgba.capacity() * sizeof(float));
-  image.rgba.assign(pixels * 4, 0.0f);
+  // Zero, and untouched until the tiles write it (render/pixel_allocator.h).
+  image.rgba = PixelBuffer(pixels * 4);
   const AovSetup aovSetup = MakeAovSetup(scene, options, s.shading, &image);
   const int tileCount = int(tileList.size());
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;

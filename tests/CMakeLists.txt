@@ -43,6 +43,7 @@ target_sources(unit_tests PRIVATE
   screen_cost_test.cpp  # hidden patches not diced, grids diced on first need and freed
   exact_hits_test.cpp
   image_io_test.cpp
+  pixel_allocator_test.cpp  # image buffers that read zero untouched
   aov_test.cpp
   region_test.cpp  # render --region, region files, their assembly
 )

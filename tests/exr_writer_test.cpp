@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,7 @@ Image TestImage(int w, int h, std::vector<std::string> aovs, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   std::uniform_real_distribution<float> wide(-1e4f, 1e4f);
-  Image img{w, h, std::vector<float>(size_t(w) * h * 4)};
+  Image img{w, h, PixelBuffer(size_t(w) * h * 4)};
   for (size_t p = 0; p < img.rgba.size(); p += 4) {
     const float a = unit(rng);
     for (int c = 0; c < 3; ++c) img.rgba[p + c] = a * unit(rng);
@@ -77,7 +78,7 @@ ImageMetadata TestMetadata() {
   return m;
 }
 
-bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
+bool SameBits(std::span<const float> a, std::span<const float> b) {
   // memcmp's pointers must not be null, even for 0 bytes: empty vectors (no AOVs) are equal.
   return a.size() == b.size() &&
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);

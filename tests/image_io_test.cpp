@@ -22,7 +22,7 @@ using test::FreshDir;
 Image RandomImage(int w, int h, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> d(0.0f, 1.0f);
-  Image img{w, h, std::vector<float>(size_t(w) * h * 4)};
+  Image img{w, h, PixelBuffer(size_t(w) * h * 4)};
   for (size_t p = 0; p < img.rgba.size(); p += 4) {
     const float a = d(rng);
     for (int c = 0; c < 3; ++c) img.rgba[p + c] = a * d(rng);  // premultiplied: c ≤ α

@@ -201,7 +201,7 @@ TEST(OiioModuleTest, ExrAndTiffAreWrittenThroughIt) {
   EXPECT_TRUE(CanWriteImageFormat((dir / "a.PNG").string(), &why)) << why;
   EXPECT_FALSE(CanWriteImageFormat((dir / "a.jpg").string(), &why));
   EXPECT_NE(why.find("a.jpg"), std::string::npos) << why;
-  Image img{3, 2, std::vector<float>(24, 0.5f)};
+  Image img{3, 2, PixelBuffer(24, 0.5f)};
   img.aovChannels = {"Z"};
   img.aov = {1, 2, 3, 4, 5, 6};
   std::string error;

@@ -36,7 +36,7 @@ std::string FileBytes(const fs::path& p) {
 Image TestImage(int w, int h, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> d(0.0f, 1.0f);
-  Image img{w, h, std::vector<float>(size_t(w) * h * 4, 0.0f)};
+  Image img{w, h, PixelBuffer(size_t(w) * h * 4, 0.0f)};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       float* p = img.Pixel(x, y);
