@@ -69,6 +69,7 @@ include(GNUInstallDirs)
 target_sources(render PRIVATE
   io/image_io.cpp
   io/png_writer.cpp
+  io/png_kernels.cpp  # Highway: compiled once per instruction set, picked at run time
   io/oiio_module.cpp
   io/exr_module.cpp
 )

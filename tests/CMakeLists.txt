@@ -13,8 +13,8 @@ target_sources(unit_tests PRIVATE
 )
 # The vector kernels on every instruction set this CPU runs (forced through Highway).
 target_sources(unit_tests PRIVATE bezier_kernels_test.cpp film_kernels_test.cpp
-                                  phong_batch_test.cpp raster_kernels_test.cpp
-                                  shading_points_test.cpp)
+                                  phong_batch_test.cpp png_kernels_test.cpp
+                                  raster_kernels_test.cpp shading_points_test.cpp)
 target_link_libraries(unit_tests PRIVATE patchlight_hwy)
 
 # Shading, and scene files.

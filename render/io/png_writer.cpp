@@ -2,6 +2,7 @@
 #include "render/io/png_writer.h"
 
 #include "render/io/image_encode.h"
+#include "render/io/png_kernels.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -101,61 +102,16 @@ Bytes Header(const Image& image, int bits, const ImageMetadata& metadata) {
   return out;
 }
 
-// Paeth predictor (PNG spec §9.4): the one of a (left), b (up), c (up-left) closest to a+b−c.
-inline uint8_t Paeth(int a, int b, int c) {
-  const int p = a + b - c;
-  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-  if (pa <= pb && pa <= pc) return uint8_t(a);
-  return pb <= pc ? uint8_t(b) : uint8_t(c);
-}
-
-// The residual of filter `type` at byte i of a row (0 None, 1 Sub, 2 Up, 3 Average, 4 Paeth;
-// §9.2): the byte minus its prediction from a (left, i − bpp), b (up) and c (up-left).
-// `prev` is the previous row's raw bytes (zeros above the first row), `bpp` bytes per pixel.
-template <int kType>
-inline uint8_t Residual(const uint8_t* row, const uint8_t* prev, size_t i, size_t bpp) {
-  const int a = i >= bpp ? row[i - bpp] : 0, b = prev[i], c = i >= bpp ? prev[i - bpp] : 0;
-  if constexpr (kType == 0) return row[i];
-  if constexpr (kType == 1) return uint8_t(row[i] - a);
-  if constexpr (kType == 2) return uint8_t(row[i] - b);
-  if constexpr (kType == 3) return uint8_t(row[i] - ((a + b) >> 1));
-  return uint8_t(row[i] - Paeth(a, b, c));
-}
-
-// Σ|residual as a signed byte| of filter kType over a row of n bytes: libpng's heuristic for
-// choosing a row's filter (the smallest sum tends to deflate best).
-template <int kType>
-uint64_t ResidualSum(const uint8_t* row, const uint8_t* prev, size_t n, size_t bpp) {
-  uint64_t sum = 0;
-  for (size_t i = 0; i < n; ++i)
-    sum += uint64_t(std::abs(int(int8_t(Residual<kType>(row, prev, i, bpp)))));
-  return sum;
-}
-
-template <int kType>
-void FilterInto(const uint8_t* row, const uint8_t* prev, size_t n, size_t bpp, uint8_t* out) {
-  out[0] = uint8_t(kType);
-  for (size_t i = 0; i < n; ++i) out[i + 1] = Residual<kType>(row, prev, i, bpp);
-}
-
 // Filters one row into out[0..n] (the filter byte, then the residuals) with the filter of
-// kFilters whose residuals have the smallest sum.
+// kFilters whose residuals have the smallest sum (the first of them on a tie).
 void FilterRow(const uint8_t* row, const uint8_t* prev, size_t n, size_t bpp, uint8_t* out) {
-  using Sum = uint64_t (*)(const uint8_t*, const uint8_t*, size_t, size_t);
-  using Fill = void (*)(const uint8_t*, const uint8_t*, size_t, size_t, uint8_t*);
-  static constexpr std::array<Sum, 5> kSums = {ResidualSum<0>, ResidualSum<1>, ResidualSum<2>,
-                                               ResidualSum<3>, ResidualSum<4>};
-  static constexpr std::array<Fill, 5> kFills = {FilterInto<0>, FilterInto<1>, FilterInto<2>,
-                                                 FilterInto<3>, FilterInto<4>};
+  const std::array<uint64_t, detail::kPngFilterTypes> sums =
+      detail::PngFilterSums(row, prev, n, bpp);
   int best = kFilters[0];
-  if (kFilters.size() > 1) {
-    uint64_t bestSum = kSums[size_t(best)](row, prev, n, bpp);
-    for (size_t f = 1; f < kFilters.size(); ++f) {
-      const uint64_t sum = kSums[size_t(kFilters[f])](row, prev, n, bpp);
-      if (sum < bestSum) bestSum = sum, best = kFilters[f];
-    }
-  }
-  kFills[size_t(best)](row, prev, n, bpp, out);
+  for (size_t f = 1; f < kFilters.size(); ++f)
+    if (sums[size_t(kFilters[f])] < sums[size_t(best)]) best = kFilters[f];
+  out[0] = uint8_t(best);
+  detail::PngFilterRow(best, row, prev, n, bpp, out + 1);
 }
 
 // One strip's result: its IDAT payload (raw deflate, Z_SYNC_FLUSH- or Z_FINISH-ended), the
