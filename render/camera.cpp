@@ -35,17 +35,6 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
   }
 }
 
-glm::dvec3 Camera::CameraFromWorld(const glm::dvec3& p) const {
-  return glm::dvec3(cameraFromWorld_ * glm::dvec4(p, 1.0));
-}
-
-glm::dvec3 Camera::RasterFromCamera(const glm::dvec3& p) const {
-  const double depth = -p.z;
-  // Raster y runs down while camera y runs up: hence the minus on y.
-  const double k = Orthographic() ? scale_ : scale_ / depth;
-  return glm::dvec3(0.5 * width_ + k * p.x, 0.5 * height_ - k * p.y, depth);
-}
-
 glm::dvec3 Camera::ToEye(const glm::dvec3& p) const {
   if (Orthographic()) return -forward_;
   const glm::dvec3 d = desc_.eye - p;

@@ -10,6 +10,7 @@
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <span>
 #include <vector>
@@ -21,11 +22,19 @@ class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height);
 
-  /// Camera-space point: right-handed, the eye at the origin looking down −z.
-  glm::dvec3 CameraFromWorld(const glm::dvec3& pWorld) const;
+  /// Camera-space point: right-handed, the eye at the origin looking down −z. (Inline, as is
+  /// RasterFromCamera: the dicer projects every grid vertex through both.)
+  glm::dvec3 CameraFromWorld(const glm::dvec3& pWorld) const {
+    return glm::dvec3(cameraFromWorld_ * glm::dvec4(pWorld, 1.0));
+  }
   /// (raster x, raster y, depth) of a camera-space point; depth = −z. For perspective the
   /// point must be in front of the eye (depth > 0) for x, y to mean anything.
-  glm::dvec3 RasterFromCamera(const glm::dvec3& pCamera) const;
+  glm::dvec3 RasterFromCamera(const glm::dvec3& p) const {
+    const double depth = -p.z;
+    // Raster y runs down while camera y runs up: hence the minus on y.
+    const double k = Orthographic() ? scale_ : scale_ / depth;
+    return glm::dvec3(0.5 * width_ + k * p.x, 0.5 * height_ - k * p.y, depth);
+  }
   glm::dvec3 RasterFromWorld(const glm::dvec3& pWorld) const {
     return RasterFromCamera(CameraFromWorld(pWorld));
   }
