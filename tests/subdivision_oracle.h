@@ -4,12 +4,12 @@
 // bfr_evaluate regression test; the library itself evaluates through Bfr.
 #pragma once
 
+#include "surfaces/subdivision_cage.h"
 #include "surfaces/subdivision_surface.h"
 #include "tests/subdiv_test_data.h"
 
 #include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
+#include <opensubdiv/far/topologyRefiner.h>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -23,7 +23,6 @@
 namespace patchlight::subdiv_oracle {
 
 namespace Far = OpenSubdiv::Far;
-namespace Sdc = OpenSubdiv::Sdc;
 
 inline SubdivisionScheme SchemeOf(const std::string& name) {
   if (name.rfind("loop_", 0) == 0) return SubdivisionScheme::Loop;
@@ -54,52 +53,18 @@ struct FarPoint {
   void AddWithWeight(const FarPoint& src, double w) { p += w * src.p; }
 };
 
-inline std::unique_ptr<Far::TopologyRefiner> MakeRefiner(const ObjCage& cage,
-                                                         Sdc::SchemeType scheme) {
-  std::vector<int> creasePairs, corners;
-  std::vector<float> creaseWeights, cornerWeights;
-  for (const CageCrease& c : cage.creases) {
-    creasePairs.insert(creasePairs.end(), {c.v0, c.v1});
-    creaseWeights.push_back(static_cast<float>(c.sharpness));
-  }
-  for (const CageCorner& c : cage.corners) {
-    corners.push_back(c.vertex);
-    cornerWeights.push_back(static_cast<float>(c.sharpness));
-  }
-  Far::TopologyDescriptor desc;
-  desc.numVertices = cage.NumVertices();
-  desc.numFaces = cage.NumFaces();
-  desc.numVertsPerFace = cage.faceSizes.data();
-  desc.vertIndicesPerFace = cage.faceIndices.data();
-  desc.numCreases = static_cast<int>(cage.creases.size());
-  desc.creaseVertexIndexPairs = creasePairs.data();
-  desc.creaseWeights = creaseWeights.data();
-  desc.numCorners = static_cast<int>(corners.size());
-  desc.cornerVertexIndices = corners.data();
-  desc.cornerWeights = cornerWeights.data();
-  Sdc::Options options;
-  options.SetVtxBoundaryInterpolation(cage.boundary == BoundaryInterpolation::EdgeAndCorner
-                                          ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
-                                          : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  options.SetCreasingMethod(cage.creaseMethod == CreaseMethod::Chaikin
-                                ? Sdc::Options::CREASE_CHAIKIN
-                                : Sdc::Options::CREASE_UNIFORM);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  return std::unique_ptr<Far::TopologyRefiner>(
-      Factory::Create(desc, Factory::Options(scheme, options)));
-}
-
-// Uniform refinement to `level` (≥ 1): the refined points of every level, and Far's limit
-// positions and tangents (PrimvarRefiner::Limit) of the last level's vertices.
+// Uniform refinement to `level` (≥ 1) of the cage's refiner (detail::CreateRefiner, the one
+// SubdivisionSurface builds from): the refined points of every level, and Far's limit positions
+// and tangents (PrimvarRefiner::Limit) of the last level's vertices.
 struct FarRefinement {
   std::unique_ptr<Far::TopologyRefiner> refiner;
   std::vector<std::vector<FarPoint>> points;  // per level
   std::vector<FarPoint> limit, tan1, tan2;    // last level
 };
 
-inline FarRefinement RefineUniform(const ObjCage& cage, Sdc::SchemeType scheme, int level) {
+inline FarRefinement RefineUniform(const ObjCage& cage, SubdivisionScheme scheme, int level) {
   FarRefinement r;
-  r.refiner = MakeRefiner(cage, scheme);
+  r.refiner = detail::CreateRefiner(cage, scheme);
   Far::TopologyRefiner::UniformOptions options(level);
   options.fullTopologyInLastLevel = true;  // Limit needs the last level's full topology
   r.refiner->RefineUniform(options);

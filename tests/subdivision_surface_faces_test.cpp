@@ -183,7 +183,7 @@ TEST(SubdivisionSurface, KnownBfrChaikinMismatchIsPinned) {
   ASSERT_EQ(cage.creaseMethod, CreaseMethod::Chaikin);
   auto s = Build(cage, {});
   ASSERT_TRUE(s);
-  const FarRefinement far = RefineUniform(cage, Sdc::SCHEME_CATMARK, 7);  // past sharpness 5
+  const FarRefinement far = RefineUniform(cage, SubdivisionScheme::Catmark, 7);  // past sharpness 5
   const glm::dvec3 limit0 = far.limit[Descendant(*far.refiner, 0, 7)].p;
   auto at = [&](int face, int corner) {
     const auto [patch, uv] = CornerPatch(*s, face, corner, 4);

@@ -110,9 +110,7 @@ CornerError CornersAgainstFar(const std::string& name, int approxLevel, int farL
                                                 .approxLevelSmooth = approxLevel,
                                                 .approxLevelSharp = approxLevel});
   if (!surface) return {1e300, 1e300};
-  const Sdc::SchemeType scheme =
-      SchemeOf(name) == SubdivisionScheme::Loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK;
-  const FarRefinement far = RefineUniform(cage, scheme, farLevel);
+  const FarRefinement far = RefineUniform(cage, SchemeOf(name), farLevel);
   const double size = Size(*surface);
   CornerError e;
   for (int f = 0, offset = 0; f < cage.NumFaces(); offset += cage.faceSizes[f++]) {
@@ -189,7 +187,7 @@ TEST(SubdivisionSurface, RefinedMeshNormalsApproachLimitNormalsFourfoldPerLevel)
   auto surface = Build(cage, {});
   ASSERT_TRUE(surface);
   constexpr int kLevels = 6;
-  const FarRefinement far = RefineUniform(cage, Sdc::SCHEME_CATMARK, kLevels);
+  const FarRefinement far = RefineUniform(cage, SubdivisionScheme::Catmark, kLevels);
   for (int face : {0, 9, 21}) {
     const int v = cage.faceIndices[4 * face];
     const glm::dvec3 limitN = surface->EvaluateOne(surface->FacePatch(face), {0, 0}).N;
@@ -281,7 +279,7 @@ std::pair<double, bool> LoopAgainstRefinement(const std::string& name, int level
   auto surface = Build(cage, SubdivisionOptions{.scheme = SubdivisionScheme::Loop,
                                                 .approxLevelSmooth = approxLevel,
                                                 .approxLevelSharp = 6});
-  const FarRefinement far = RefineUniform(cage, Sdc::SCHEME_LOOP, level);
+  const FarRefinement far = RefineUniform(cage, SubdivisionScheme::Loop, level);
   const double size = Size(*surface);
   const int n = 1 << level;
   double worst = 0.0;
