@@ -51,12 +51,8 @@ std::array<uint64_t, kPngFilterTypes> SumsImpl(const uint8_t* row, const uint8_t
   const D16 d;
   const size_t lanes = hn::Lanes(d);
   std::array<uint64_t, kPngFilterTypes> sums{};
-  auto scalar = [&](size_t i) {
-    for (int type = 0; type < kPngFilterTypes; ++type)
-      sums[size_t(type)] += uint64_t(std::abs(int(int8_t(PngResidual(type, row, prev, i, bpp)))));
-  };
   size_t i = 0;
-  for (; i < n && i < bpp; ++i) scalar(i);  // no left neighbour: a = c = 0
+  for (; i < n && i < bpp; ++i) AddPngResiduals(row, prev, i, bpp, sums);  // a = c = 0
   // |residual as a signed byte| ≤ 128, so a 16-bit lane holds 255 of them: flush that often.
   const V16 half = hn::Set(d, 128), full = hn::Set(d, 256);
   HWY_ALIGN int16_t lane[hn::MaxLanes(D16())];
@@ -75,7 +71,7 @@ std::array<uint64_t, kPngFilterTypes> SumsImpl(const uint8_t* row, const uint8_t
       for (size_t l = 0; l < lanes; ++l) sums[size_t(type)] += uint64_t(lane[l]);
     }
   }
-  for (; i < n; ++i) scalar(i);
+  for (; i < n; ++i) AddPngResiduals(row, prev, i, bpp, sums);
   return sums;
 }
 

@@ -42,15 +42,20 @@ inline uint8_t PngResidual(int type, const uint8_t* row, const uint8_t* prev, si
   }
 }
 
+/// Adds |residual as a signed byte| of byte i to each filter type's sum.
+inline void AddPngResiduals(const uint8_t* row, const uint8_t* prev, size_t i, size_t bpp,
+                            std::array<uint64_t, kPngFilterTypes>& sums) {
+  for (int type = 0; type < kPngFilterTypes; ++type)
+    sums[size_t(type)] += uint64_t(std::abs(int(int8_t(PngResidual(type, row, prev, i, bpp)))));
+}
+
 /// Per filter type, Σ|residual as a signed byte| over the row's n bytes: libpng's heuristic
 /// for choosing a row's filter (the smallest sum tends to deflate best). The scalar rule.
 inline std::array<uint64_t, kPngFilterTypes> PngFilterSumsScalar(const uint8_t* row,
                                                                  const uint8_t* prev, size_t n,
                                                                  size_t bpp) {
   std::array<uint64_t, kPngFilterTypes> sums{};
-  for (int type = 0; type < kPngFilterTypes; ++type)
-    for (size_t i = 0; i < n; ++i)
-      sums[size_t(type)] += uint64_t(std::abs(int(int8_t(PngResidual(type, row, prev, i, bpp)))));
+  for (size_t i = 0; i < n; ++i) AddPngResiduals(row, prev, i, bpp, sums);
   return sums;
 }
 
