@@ -151,33 +151,27 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
     float* const wx = sc.wx.data();
     float* const wy = sc.wy.data();
     float* const channels = sc.channels.data();
-    for (size_t q = 0, k = 0; q < samplePixels; ++q) {
-      if (!sc.pixelUsed[q]) {
-        k += size_t(spp);
-        continue;
-      }
-      const size_t tap0 = q * taps * slots;
-      for (int s0 = 0; s0 < spp; s0 += 64) {
-        const int count = std::min(64, spp - s0);
-        filter.TapsX(&samples.x[k + s0], count, wx + tap0 + s0, size_t(slots));
-        filter.TapsY(&samples.y[k + s0], count, wy + tap0 + s0, size_t(slots));
-      }
-      for (int s = 0; s < slots; ++s) {
-        float* const group = channels + (q * slots + size_t(s - s % kLanes)) * 4;
-        const int l = s % kLanes;
-        if (s >= spp) {  // padding: weight 0, nothing to add
-          for (int e = 0; e < taps; ++e) wx[tap0 + size_t(e) * slots + s] = 0.0f;
-          for (int e = 0; e < taps; ++e) wy[tap0 + size_t(e) * slots + s] = 0.0f;
-          for (int c = 0; c < 4; ++c) group[c * kLanes + l] = 0.0f;
-          continue;
-        }
-        group[l] = samples.id[k] != kNoHit ? 1.0f : 0.0f;
-        group[kLanes + l] = colour[k].x;
-        group[2 * kLanes + l] = colour[k].y;
-        group[3 * kLanes + l] = colour[k].z;
-        ++k;
-      }
-    }
+    static_assert(detail::SeparableSetupJob::kBackground == kNoHit);
+    static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+    detail::SeparableSetupJob setup;
+    setup.x = samples.x.data();
+    setup.y = samples.y.data();
+    setup.id = samples.id.data();
+    setup.rgb = reinterpret_cast<const float*>(colour.data());
+    setup.used = sc.pixelUsed.data();
+    setup.samplePixels = samplePixels;
+    setup.spp = spp;
+    setup.slots = slots;
+    setup.taps = taps;
+    setup.xTable = filter.PaddedX();
+    setup.yTable = filter.PaddedY();
+    setup.margin = float(m);
+    setup.radius = filter.Radius();
+    setup.cellsPerPixel = FilterTable::Cells1DPerPixel();
+    setup.wx = wx;
+    setup.wy = wy;
+    setup.channels = channels;
+    detail::SetUpSeparable(setup);
     detail::SeparableResolveJob job;
     job.wx = wx;
     job.wy = wy;

@@ -35,19 +35,13 @@ class FilterTable {
   /// A separable filter's 1-D factors for a sample at `offset` ∈ [0,1) inside its pixel:
   /// out[(e + Margin())·stride] = X(e − ½ + offset), its weight toward the pixel e whole pixels
   /// before its own (left or above), e = −Margin()..Margin(). One table lookup per tap.
-  void TapsX(float offset, float* out, size_t stride) const {
-    Taps(xTaps_, &offset, 1, out, stride);
-  }
-  void TapsY(float offset, float* out, size_t stride) const {
-    Taps(yTaps_, &offset, 1, out, stride);
-  }
-  /// The taps of `count` ≤ 64 samples at once: out[e·stride + s] is tap e of sample s.
-  void TapsX(const float* offsets, int count, float* out, size_t stride) const {
-    Taps(xTaps_, offsets, count, out, stride);
-  }
-  void TapsY(const float* offsets, int count, float* out, size_t stride) const {
-    Taps(yTaps_, offsets, count, out, stride);
-  }
+  void TapsX(float offset, float* out, size_t stride) const { Taps(xTaps_, offset, out, stride); }
+  void TapsY(float offset, float* out, size_t stride) const { Taps(yTaps_, offset, out, stride); }
+  /// The padded tables TapsX and TapsY read, and their cells per pixel: what the resolve's
+  /// vector set-up (render/film_kernels.h) needs to compute the same taps itself.
+  const float* PaddedX() const { return xTaps_.data(); }
+  const float* PaddedY() const { return yTaps_.data(); }
+  static constexpr int Cells1DPerPixel() { return kCells1DPerPixel; }
   /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
   int Margin() const { return margin_; }
   /// The (unnormalized) weight at offset (dx, dy) pixels from a pixel centre; 0 outside.
@@ -66,7 +60,8 @@ class FilterTable {
     return t[size_t(int(f))];
   }
   // Consecutive taps are one pixel, kCells1DPerPixel cells, apart: the first cell index is
-  // computed once and the others follow by integer steps.
+  // computed once and the others follow by integer steps. The resolve computes the same cells
+  // in its vector set-up (render/film_kernels.cpp); this is the reference its test holds it to.
   // floor(f) without a libm call or SSE4.1's roundss: truncate, then step down for negative
   // non-integers (f is within a few thousand of 0 here, far inside int's range).
   static int Floor(float f) {
@@ -78,19 +73,13 @@ class FilterTable {
   // (−1, 0], so for an offset in [0,1) the first cell is in [−kCells1DPerPixel,
   // kCells1DPerPixel) and the last, 2m pixels on, below (2m+1)·kCells1DPerPixel: every read
   // is in the padded range, and cells past the filter read 0 as they should.
-  void Taps(const std::vector<float>& padded, const float* offsets, int count, float* out,
-            size_t stride) const {
+  void Taps(const std::vector<float>& padded, float offset, float* out, size_t stride) const {
     // (offset − ½ − m + r) evaluated left to right, as every earlier version did: the cell a
     // sample falls in, and so the image, must not depend on how the sum is grouped.
     const float m = float(margin_);
-    int first[64];
-    for (int s = 0; s < count; ++s)
-      first[s] = Floor((offsets[s] - 0.5f - m + radius_) * kCells1DPerPixel) + kCells1DPerPixel;
-    const float* const t = padded.data();
-    for (int e = 0; e <= 2 * margin_; ++e) {
-      float* row = out + size_t(e) * stride;
-      for (int s = 0; s < count; ++s) row[s] = t[first[s] + e * kCells1DPerPixel];
-    }
+    const int first = Floor((offset - 0.5f - m + radius_) * kCells1DPerPixel) + kCells1DPerPixel;
+    for (int e = 0; e <= 2 * margin_; ++e)
+      out[size_t(e) * stride] = padded[size_t(first + e * kCells1DPerPixel)];
   }
   bool separable_ = false;
   std::vector<float> xTable_, yTable_;

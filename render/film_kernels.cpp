@@ -103,6 +103,89 @@ void ResolveSeparableImpl(const SeparableResolveJob& job) {
   }
 }
 
+// Taps e = 0..taps−1 of the Lanes(d) samples at `offsets`: out[e·slots + lane].
+template <class D>
+HWY_INLINE void Taps(D d, const SeparableSetupJob& job, const float* table, const float* offsets,
+                     float* out) {
+  const hn::RebindToSigned<D> di;
+  // ((offset − ½) − m + r)·cells, left to right as FilterTable::Taps; Floor is exact, and for
+  // these small values its integer is FilterTable's truncate-then-step-down.
+  const auto f = hn::Mul(
+      hn::Add(hn::Sub(hn::Sub(hn::LoadU(d, offsets), hn::Set(d, 0.5f)), hn::Set(d, job.margin)),
+              hn::Set(d, job.radius)),
+      hn::Set(d, float(job.cellsPerPixel)));
+  const auto step = hn::Set(di, job.cellsPerPixel);
+  auto cell = hn::Add(hn::ConvertTo(di, hn::Floor(f)), step);
+  if constexpr (hn::MaxLanes(D()) == 1) {
+    // One sample: plain loads (a 1-lane gather on x86 would read all four lanes' indices).
+    const int c = hn::GetLane(cell);
+    for (int e = 0; e < job.taps; ++e)
+      out[size_t(e) * job.slots] = table[c + e * job.cellsPerPixel];
+  } else {
+    for (int e = 0; e < job.taps; ++e, cell = hn::Add(cell, step))
+      hn::StoreU(hn::GatherIndex(d, table, cell), d, out + size_t(e) * job.slots);
+  }
+}
+
+// Coverage (1 hit, 0 background) and colour of the Lanes(d) samples from k, into lanes l.. of
+// a group of 4 slots: coverage at group[l], red at group[4 + l], green at 8, blue at 12.
+template <class D>
+HWY_INLINE void Channels(D d, const SeparableSetupJob& job, size_t k, float* group) {
+  const hn::RebindToUnsigned<D> du;
+  const auto hit = hn::Ne(hn::LoadU(du, job.id + k), hn::Set(du, SeparableSetupJob::kBackground));
+  hn::StoreU(hn::IfThenElseZero(hn::RebindMask(d, hit), hn::Set(d, 1.0f)), d, group);
+  hn::Vec<D> r, g, b;
+  hn::LoadInterleaved3(d, job.rgb + 3 * k, r, g, b);
+  hn::StoreU(r, d, group + 4);
+  hn::StoreU(g, d, group + 8);
+  hn::StoreU(b, d, group + 12);
+}
+
+void SetUpSeparableImpl(const SeparableSetupJob& job) {
+  const hn::ScalableTag<float> d;
+  const hn::CappedTag<float, 1> d1;
+  const int n = int(hn::Lanes(d)), n1 = int(hn::Lanes(d1));
+  const int spp = job.spp, slots = job.slots;
+  for (size_t q = 0; q < job.samplePixels; ++q) {
+    if (!job.used[q]) continue;
+    const size_t k0 = q * size_t(spp);
+    const size_t tap0 = q * size_t(job.taps) * slots;
+    // The weights: whole vectors, then one sample at a time, then the padding.
+    int s = 0;
+    for (; s + n <= spp; s += n) {
+      Taps(d, job, job.xTable, job.x + k0 + s, job.wx + tap0 + s);
+      Taps(d, job, job.yTable, job.y + k0 + s, job.wy + tap0 + s);
+    }
+    for (; s < spp; s += n1) {
+      Taps(d1, job, job.xTable, job.x + k0 + s, job.wx + tap0 + s);
+      Taps(d1, job, job.yTable, job.y + k0 + s, job.wy + tap0 + s);
+    }
+    for (int e = 0; e < job.taps; ++e) {
+      for (int p = spp; p < slots; ++p) {
+        job.wx[tap0 + size_t(e) * slots + p] = 0.0f;
+        job.wy[tap0 + size_t(e) * slots + p] = 0.0f;
+      }
+    }
+    // The channels, a group of 4 slots at a time: whole groups four lanes at once (one lane a
+    // step on the scalar target), the last partial group a lane at a time, padding zero.
+    const hn::CappedTag<float, 4> d4;
+    const int n4 = int(hn::Lanes(d4));
+    float* group = job.channels + q * size_t(slots) * 4;
+    int g0 = 0;
+    for (; g0 + 4 <= spp; g0 += 4, group += 16)
+      for (int l = 0; l < 4; l += n4) Channels(d4, job, k0 + g0 + l, group + l);
+    if (g0 < slots) {
+      for (int l = 0; l < 4; ++l) {
+        if (g0 + l < spp) {
+          Channels(d1, job, k0 + g0 + l, group + l);
+        } else {
+          for (int c = 0; c < 4; ++c) group[4 * c + l] = 0.0f;
+        }
+      }
+    }
+  }
+}
+
 std::int64_t FilmTarget() {
   return HWY_TARGET;
 }
@@ -115,10 +198,15 @@ HWY_AFTER_NAMESPACE();
 namespace patchlight::detail {
 
 HWY_EXPORT(ResolveSeparableImpl);
+HWY_EXPORT(SetUpSeparableImpl);
 HWY_EXPORT(FilmTarget);
 
 void ResolveSeparable(const SeparableResolveJob& job) {
   HWY_DYNAMIC_DISPATCH(ResolveSeparableImpl)(job);
+}
+
+void SetUpSeparable(const SeparableSetupJob& job) {
+  HWY_DYNAMIC_DISPATCH(SetUpSeparableImpl)(job);
 }
 
 std::vector<std::int64_t> FilmKernelTargets() {

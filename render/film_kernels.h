@@ -33,6 +33,34 @@ struct SeparableResolveJob {
   std::size_t outStride = 0;  ///< floats from one output row to the next
 };
 
+/// The separable resolve's set-up for one tile: each used sample pixel's taps and channels in
+/// the layout SeparableResolveJob reads. Sample k = q·spp + s (sample pixel q, its sample s) has
+/// offsets x[k], y[k] ∈ [0,1) inside its pixel, patch id[k] (kNoHit: background) and colour
+/// rgb[3k..3k+2] (0 for background). Its tap e reads the padded 1-D table at cell
+/// Floor((offset − ½ − margin + radius)·cellsPerPixel) + cellsPerPixel + e·cellsPerPixel, the
+/// expression evaluated left to right as FilterTable::TapsX does, so the weights are the same
+/// bits as its own. Slots from spp up to `slots` get weight 0 and channels 0.
+struct SeparableSetupJob {
+  static constexpr std::uint32_t kBackground = UINT32_MAX;  ///< id of a sample that hit nothing
+  const float* x = nullptr;
+  const float* y = nullptr;
+  const std::uint32_t* id = nullptr;
+  const float* rgb = nullptr;
+  const std::uint8_t* used = nullptr;  ///< per sample pixel: 0 skips it (nothing written)
+  std::size_t samplePixels = 0;
+  int spp = 0, slots = 0, taps = 0;
+  /// The padded tables (FilterTable::PaddedX/PaddedY), the margin m and the radius.
+  const float* xTable = nullptr;
+  const float* yTable = nullptr;
+  float margin = 0.0f, radius = 0.0f;
+  int cellsPerPixel = 0;
+  float* wx = nullptr;
+  float* wy = nullptr;
+  float* channels = nullptr;
+};
+
+void SetUpSeparable(const SeparableSetupJob& job);
+
 /// Normalizes by Σw (a division, not a multiply by 1/Σw, so full coverage is exactly 1); a
 /// negative-lobed filter whose weights cancel gives black.
 inline void WriteNormalized(float sumW, float sumA, float sumR, float sumG, float sumB,

@@ -6,7 +6,11 @@
 //    1e-5 relative to the largest term (float sums of at most 9·64 products of values in
 //    [0, 1] with weights of one sign carry at most ~600 roundings of 2^-24 ≈ 6e-8 each).
 // Padding slots weigh 0 and background output pixels are written as 0.
+// The set-up kernel, which lays a tile's samples out for the resolve, is held to the scalar
+// rule, FilterTable::TapsX/TapsY and the channel layout written out below, with bound zero: it
+// is table lookups and copies, so any other bit is a wrong cell or slot.
 #include "render/film_kernels.h"
+#include "render/film.h"
 #include "tests/forced_target.h"
 
 #include <gtest/gtest.h>
@@ -15,7 +19,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace patchlight {
@@ -132,6 +139,136 @@ TEST(FilmKernelsTest, EveryTargetGivesTheSameBitsAndTheRightValues) {
   std::string names;
   for (const std::int64_t t : targets) names += std::string(" ") + hwy::TargetName(t);
   RecordProperty("targets", names);
+}
+
+// One tile's samples for the set-up: random offsets (the ends of [0,1) among them), 80% hits
+// with colours, background samples with colour 0, 70% of the sample pixels used.
+struct SetupTile {
+  size_t pixels = 0;
+  int spp = 0, slots = 0, taps = 0;
+  std::vector<float> x, y, rgb;
+  std::vector<std::uint32_t> id;
+  std::vector<std::uint8_t> used;
+
+  SetupTile(std::uint32_t seed, size_t samplePixels, int samples, int margin)
+      : pixels(samplePixels), spp(samples), slots((samples + 3) / 4 * 4), taps(2 * margin + 1) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    const size_t n = pixels * size_t(spp);
+    x.resize(n);
+    y.resize(n);
+    id.resize(n);
+    rgb.assign(3 * n, 0.0f);
+    const float ends[] = {0.0f, std::nextafter(1.0f, 0.0f), 0.5f};
+    for (size_t k = 0; k < n; ++k) {
+      x[k] = k % 7 == 0 ? ends[k / 7 % 3] : unit(rng);
+      y[k] = k % 11 == 0 ? ends[k / 11 % 3] : unit(rng);
+      const bool hit = unit(rng) < 0.8f;
+      id[k] = hit ? std::uint32_t(k % 5) : detail::SeparableSetupJob::kBackground;
+      if (hit)
+        for (int c = 0; c < 3; ++c) rgb[3 * k + c] = unit(rng);
+    }
+    used.resize(pixels);
+    for (auto& u : used) u = unit(rng) < 0.7f;
+  }
+
+  // Buffers filled with a NaN sentinel, so that what the set-up leaves alone shows.
+  struct Out {
+    std::vector<float> wx, wy, channels;
+  };
+  Out Fresh() const {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    Out o;
+    o.wx.assign(pixels * taps * slots, nan);
+    o.wy.assign(pixels * taps * slots, nan);
+    o.channels.assign(pixels * slots * 4, nan);
+    return o;
+  }
+
+  Out SetUp(const FilterTable& filter) const {
+    Out o = Fresh();
+    detail::SeparableSetupJob job;
+    job.x = x.data();
+    job.y = y.data();
+    job.id = id.data();
+    job.rgb = rgb.data();
+    job.used = used.data();
+    job.samplePixels = pixels;
+    job.spp = spp;
+    job.slots = slots;
+    job.taps = taps;
+    job.xTable = filter.PaddedX();
+    job.yTable = filter.PaddedY();
+    job.margin = float(filter.Margin());
+    job.radius = filter.Radius();
+    job.cellsPerPixel = FilterTable::Cells1DPerPixel();
+    job.wx = o.wx.data();
+    job.wy = o.wy.data();
+    job.channels = o.channels.data();
+    detail::SetUpSeparable(job);
+    return o;
+  }
+
+  // The layout SeparableResolveJob documents, one sample at a time through FilterTable's taps.
+  Out Reference(const FilterTable& filter) const {
+    Out o = Fresh();
+    for (size_t q = 0; q < pixels; ++q) {
+      if (!used[q]) continue;
+      for (int s = 0; s < slots; ++s) {
+        const size_t k = q * spp + size_t(s);
+        float* tx = &o.wx[q * taps * slots + size_t(s)];
+        float* ty = &o.wy[q * taps * slots + size_t(s)];
+        float* group = &o.channels[(q * slots + size_t(s - s % 4)) * 4 + size_t(s % 4)];
+        if (s >= spp) {
+          for (int e = 0; e < taps; ++e) tx[size_t(e) * slots] = ty[size_t(e) * slots] = 0.0f;
+          for (int c = 0; c < 4; ++c) group[4 * c] = 0.0f;
+          continue;
+        }
+        filter.TapsX(x[k], tx, size_t(slots));
+        filter.TapsY(y[k], ty, size_t(slots));
+        group[0] = id[k] != detail::SeparableSetupJob::kBackground ? 1.0f : 0.0f;
+        for (int c = 0; c < 3; ++c) group[4 * (c + 1)] = rgb[3 * k + c];
+      }
+    }
+    return o;
+  }
+};
+
+void ExpectSameBits(const std::vector<float>& got, const std::vector<float>& want,
+                    const std::string& what) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < got.size(); ++i)
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(got[i]), std::bit_cast<std::uint32_t>(want[i]))
+        << what << ", float " << i << ": " << got[i] << " against " << want[i];
+}
+
+TEST(FilmKernelsTest, SetUpGivesFilterTablesTapsAndTheLayoutOnEveryTarget) {
+  const std::vector<std::int64_t> targets = detail::FilmKernelTargets();
+  ASSERT_FALSE(targets.empty());
+  // Margins 0 (box), 1 (the default Gaussian) and 2 (a wide Gaussian, Mitchell-Netravali).
+  const std::pair<const char*, float> filters[] = {
+      {"box", 0.0f}, {"gaussian", 0.0f}, {"gaussian", 3.3f}, {"mitchell", 0.0f}};
+  for (const auto& [name, width] : filters) {
+    FilterTable filter;
+    std::string error;
+    ASSERT_TRUE(FilterTable::Create(name, width, &filter, &error)) << error;
+    ASSERT_TRUE(filter.Separable()) << name;
+    // Sample counts below, at and between whole vectors of every target (4, 8, 16 lanes).
+    for (const int spp : {1, 2, 3, 4, 5, 9, 15, 16, 17, 25, 33, 64}) {
+      const SetupTile tile(77u + std::uint32_t(spp), 37, spp, filter.Margin());
+      const SetupTile::Out want = tile.Reference(filter);
+      for (const std::int64_t target : targets) {
+        const ForcedTarget forced(target);
+        ASSERT_EQ(detail::FilmKernelActiveTarget(), target) << hwy::TargetName(target);
+        const SetupTile::Out got = tile.SetUp(filter);
+        const std::string what = std::string(hwy::TargetName(target)) + ", " + name + " " +
+                                 std::to_string(width) + ", " + std::to_string(spp) + " spp";
+        ExpectSameBits(got.wx, want.wx, what + ", x taps");
+        ExpectSameBits(got.wy, want.wy, what + ", y taps");
+        ExpectSameBits(got.channels, want.channels, what + ", channels");
+      }
+    }
+  }
 }
 
 }  // namespace
