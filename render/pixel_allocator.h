@@ -5,9 +5,18 @@
 // first write to each page, which the kernel must back and zero (a 1920x1080 image is 33 MB;
 // in this project's virtual machine that first touch took 2–113 ms for the car's image, in
 // five runs). With this allocator a buffer of 1 MB or more comes from mmap as untouched zero
-// pages (transparent huge pages advised), and a vector's value-initialized elements (resize,
-// the size constructor) are left as they are: already zero. The pages are then first touched by
-// the tiles that write them, on every thread at once.
+// pages, and a vector's value-initialized elements (resize, the size constructor) are left as
+// they are: already zero. The pages are then first touched by the tiles that write them, on
+// every thread at once, and pages no tile writes (background) are never backed at all.
+//
+// Ordinary 4 KB pages, not transparent huge pages (no MADV_HUGEPAGE). A 2 MB page is zeroed
+// whole at its first touch, and in a virtual machine that returns free memory to its host (this
+// project's does) a huge page that sat free for a few seconds is a fresh host page as well:
+// first-touching 33 MB took 44–117 ms with huge pages after 4 s idle, 3–56 ms right after
+// another run, against 20–23 ms in 4 KB pages either way (a C loop over one mmap, four rounds).
+// In the POV-Ray comparison (bench/povray_compare.py, whose patchlight runs follow 5-s POV-Ray
+// runs) that was 42.6× and 38.5× with huge pages against 53.9× and 52.9× without, and a peak
+// of 34 MB against 22 MB.
 //
 // The one difference from std::allocator: a vector that shrinks and grows again gets back the
 // values it held, not zeros (the elements are not re-initialized). Size a buffer once, fresh, or
@@ -44,9 +53,6 @@ struct PixelAllocator {
     if (bytes >= kMappedBytes) {
       void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
       if (p == MAP_FAILED) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-      madvise(p, bytes, MADV_HUGEPAGE);  // only a hint: 2 MB pages where the kernel can
-#endif
       return static_cast<T*>(p);
     }
 #endif
