@@ -47,11 +47,12 @@ class Srgb8Table {
       const double e = (k - 0.5) / 255.0;
       levels_[size_t(k - 1)] = float(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
     }
+    levels_[255] = std::numeric_limits<float>::infinity();  // no 256th level
     for (int b = 0; b < kBins; ++b) {
       // b/kBins is exact in float (a power-of-two denominator), the same value Code() computes.
       const float left = float(b) / float(kBins);
       start_[size_t(b)] =
-          uint8_t(std::upper_bound(levels_.begin(), levels_.end(), left) - levels_.begin());
+          uint8_t(std::upper_bound(levels_.begin(), levels_.begin() + 255, left) - levels_.begin());
     }
   }
 
@@ -59,20 +60,20 @@ class Srgb8Table {
   uint8_t operator()(float c) const {
     if (!(c > 0.0f)) return 0;  // also NaN, which never reaches here by contract
     if (c >= 1.0f) return 255;  // every level is below decode(254.5/255) < 1
-    // c·kBins is exact (power-of-two scale), so bin b's left end is ≤ c.
-    int k = start_[size_t(int(c * float(kBins)))];
-    while (k < 255 && levels_[size_t(k)] <= c) ++k;
-    return uint8_t(k);
+    // c·kBins is exact (power-of-two scale), so bin b's left end is ≤ c. A bin holds at most
+    // one level (above), so one comparison, without a branch, finishes the count.
+    const int k = start_[size_t(int(c * float(kBins)))];
+    return uint8_t(k + int(levels_[size_t(k)] <= c));
   }
 
   /// The same count by binary search over the levels: the reference the table must match.
   uint8_t BySearch(float c) const {
     if (!(c > 0.0f)) return 0;
-    return uint8_t(std::upper_bound(levels_.begin(), levels_.end(), c) - levels_.begin());
+    return uint8_t(std::upper_bound(levels_.begin(), levels_.begin() + 255, c) - levels_.begin());
   }
 
  private:
-  std::array<float, 255> levels_{};
+  std::array<float, 256> levels_{};  // the 255 levels, then +∞
   std::array<uint8_t, kBins> start_{};
 };
 
@@ -85,6 +86,10 @@ void EncodePixels(const float* rgba, size_t pixels, const Srgb8Table& table, T* 
   for (size_t p = 0; p < pixels; ++p) {
     const float* in = rgba + p * 4;
     const float a = std::clamp(in[3], 0.0f, 1.0f);
+    if (a == 0.0f) {  // background, most of many images: every code is 0, as below
+      for (int c = 0; c < 4; ++c) out[p * 4 + c] = 0;
+      continue;
+    }
     for (int c = 0; c < 3; ++c) {
       const float straight = a > 0.0f ? in[c] / a : 0.0f;
       if constexpr (sizeof(T) == 1)
