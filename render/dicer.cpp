@@ -197,13 +197,13 @@ void ChooseRates(const PatchSet& surface, int patch, const glm::dmat4& worldFrom
       uv[5 * kPts + j] = {0.5, s};
     }
   }
-  std::array<SurfaceSample, 6 * kPts> samples;
+  std::array<glm::dvec3, 6 * kPts> points;
   const size_t count = size_t(numCurves) * kPts;
-  surface.Evaluate(patch, std::span<const glm::dvec2>(uv.data(), count),
-                   std::span<SurfaceSample>(samples.data(), count));
+  surface.EvaluatePositions(patch, std::span<const glm::dvec2>(uv.data(), count),
+                            std::span<glm::dvec3>(points.data(), count));
   std::array<glm::dvec3, 6 * kPts> raster;
   for (size_t k = 0; k < count; ++k)
-    raster[k] = camera.RasterFromWorld(ToWorld(worldFromObject, samples[k].P));
+    raster[k] = camera.RasterFromWorld(ToWorld(worldFromObject, points[k]));
   std::array<int, 6> rates{};
   for (int c = 0; c < numCurves; ++c)
     rates[c] = EdgeRate(std::span<const glm::dvec3>(&raster[c * kPts], kPts), options);
@@ -283,19 +283,19 @@ bool DicePatch(const PatchSet& surface, int object, int patch, const glm::dmat4&
   const PatchDomain domain = surface.Domain(patch);
   Tessellation tess = TessellateDomain(domain, out->edgeRates, out->innerRates);
 
-  // Batched evaluation in blocks of kEvalBlock points, each projected while still in cache
-  // (one grid-sized array of samples, 104 bytes a point, would be fresh memory per patch:
+  // Batched evaluation of positions (all dicing needs) in blocks of kEvalBlock points, each
+  // projected while still in cache (one grid-sized array would be fresh memory per patch:
   // page faults that cost more than the evaluation).
   constexpr size_t kEvalBlock = 256;
-  std::array<SurfaceSample, kEvalBlock> block;
+  std::array<glm::dvec3, kEvalBlock> block;
   out->vertices.resize(tess.uv.size());
   float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
   for (size_t k = 0; k < tess.uv.size(); ++k) {
     if (k % kEvalBlock == 0) {
       const size_t n = std::min(kEvalBlock, tess.uv.size() - k);
-      surface.Evaluate(patch, std::span(tess.uv).subspan(k, n), std::span(block).first(n));
+      surface.EvaluatePositions(patch, std::span(tess.uv).subspan(k, n), std::span(block).first(n));
     }
-    const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, block[k % kEvalBlock].P));
+    const glm::dvec3 r = camera.RasterFromWorld(ToWorld(worldFromObject, block[k % kEvalBlock]));
     DicedVertex& v = out->vertices[k];
     const bool front = r.z > options.nearDepth && std::isfinite(r.x) && std::isfinite(r.y);
     v.x = front ? float(r.x) : 0.0f;

@@ -514,6 +514,117 @@ size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, Out out,
   return numFallback;
 }
 
+// Positions only (EvaluateBezierPositions): the jets' a sums alone, the same operations in the
+// same order as JetsAt's (CubicCoordinate's r and a, RowSums' and FoldRow's r and a), so P is
+// the full kernels' and the general path's bit for bit; no derivatives, normals or hand-backs.
+template <int B>
+HWY_INLINE void CubicPositionCoordinate(D d, const glm::dvec4* hom, int c, const CubicBasis* cu,
+                                        const CubicBasis* cv, V* a) {
+  HWY_UNROLL(4)
+  for (int i = 0; i < 4; ++i) {
+    V r[B];
+    HWY_UNROLL(4)
+    for (int j = 0; j < 4; ++j) {
+      const V h = hn::Set(d, hom[4 * i + j][c]);
+      HWY_UNROLL(2)
+      for (int k = 0; k < B; ++k)
+        r[k] = j == 0 ? hn::Mul(cu[k].b[0], h) : hn::Add(r[k], hn::Mul(cu[k].b[j], h));
+    }
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k)
+      a[k] = i == 0 ? hn::Mul(cv[k].b[0], r[k]) : hn::Add(a[k], hn::Mul(cv[k].b[i], r[k]));
+  }
+}
+
+// P = a.xyz (÷ a.w for a rational net) at B blocks: p[3k + c] is coordinate c of block k.
+template <bool kRational, bool kBicubic, int B>
+HWY_INLINE void PositionsAt(D d, const BezierNetView& net, const V* u, const V* v, V* p) {
+  V w[B];
+  for (int k = 0; k < B; ++k) w[k] = hn::Set(d, 1.0);  // a polynomial net's (unread)
+  if constexpr (kBicubic) {
+    CubicBasis cu[B], cv[B];
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k) cu[k] = Cubic(d, u[k]), cv[k] = Cubic(d, v[k]);
+    for (int c = 0; c < (kRational ? 4 : 3); ++c) {
+      V a[B];
+      CubicPositionCoordinate<B>(d, net.hom, c, cu, cv, a);
+      HWY_UNROLL(2)
+      for (int k = 0; k < B; ++k) (c < 3 ? p[3 * k + c] : w[k]) = a[k];
+    }
+  } else {
+    static_assert(B == 1);
+    const size_t L = hn::Lanes(d);
+    HWY_ALIGN double bu[kMaxOrder * kMaxLanes], du[kMaxOrder * kMaxLanes];
+    HWY_ALIGN double bv[kMaxOrder * kMaxLanes], dv[kMaxOrder * kMaxLanes];
+    const int nu = net.degreeU, nv = net.degreeV;
+    Bernstein(d, nu, u[0], bu, du);
+    Bernstein(d, nv, v[0], bv, dv);
+    constexpr int kC = kRational ? 4 : 3;  // a polynomial net's w is not needed
+    // Row 0 overwrites the zeros (they only keep the compiler from seeing a read before a write).
+    V a[4] = {hn::Zero(d), hn::Zero(d), hn::Zero(d), hn::Zero(d)};
+    for (int i = 0; i <= nv; ++i) {
+      const glm::dvec4* row = net.hom + i * (nu + 1);
+      V r[4] = {hn::Zero(d), hn::Zero(d), hn::Zero(d), hn::Zero(d)};
+      const V b0 = hn::Load(d, bu);
+      for (int c = 0; c < kC; ++c) r[c] = hn::Mul(b0, hn::Set(d, row[0][c]));
+      for (int j = 1; j <= nu; ++j) {
+        const V bj = hn::Load(d, bu + j * L);
+        for (int c = 0; c < kC; ++c) r[c] = hn::Add(r[c], hn::Mul(bj, hn::Set(d, row[j][c])));
+      }
+      const V bvi = hn::Load(d, bv + i * L);
+      for (int c = 0; c < kC; ++c)
+        a[c] = i == 0 ? hn::Mul(bvi, r[c]) : hn::Add(a[c], hn::Mul(bvi, r[c]));
+    }
+    p[0] = a[0], p[1] = a[1], p[2] = a[2];
+    if constexpr (kRational) w[0] = a[3];
+  }
+  if constexpr (kRational) {
+    HWY_UNROLL(2)
+    for (int k = 0; k < B; ++k)
+      for (int c = 0; c < 3; ++c) p[3 * k + c] = hn::Div(p[3 * k + c], w[k]);
+  }
+}
+
+template <bool kRational, bool kBicubic, int kBlocks>
+void RunPositions(const BezierNetView& net, const glm::dvec2* uv, size_t n, glm::dvec3* out) {
+  static_assert(sizeof(glm::dvec3) == 3 * sizeof(double));
+  const D d;
+  const size_t L = hn::Lanes(d);
+  size_t k = 0;
+  if constexpr (kBlocks > 1) {
+    for (; k + kBlocks * L <= n; k += kBlocks * L) {
+      V u[kBlocks], v[kBlocks], p[3 * kBlocks];
+      HWY_UNROLL(2)
+      for (int b = 0; b < kBlocks; ++b) LoadUV(d, &uv[k + b * L].x, u[b], v[b]);
+      PositionsAt<kRational, kBicubic, kBlocks>(d, net, u, v, p);
+      HWY_UNROLL(2)
+      for (int b = 0; b < kBlocks; ++b)
+        hn::StoreInterleaved3(p[3 * b], p[3 * b + 1], p[3 * b + 2], d, &out[k + b * L].x);
+    }
+  }
+  HWY_ALIGN double pad[2 * kMaxLanes], tail[3 * kMaxLanes];
+  for (; k < n; k += L) {
+    const size_t count = std::min(L, n - k);
+    const double* pairs = &uv[k].x;
+    if (count < L) {
+      for (size_t l = 0; l < L; ++l) {
+        pad[2 * l] = l < count ? uv[k + l].x : 0.5;
+        pad[2 * l + 1] = l < count ? uv[k + l].y : 0.5;
+      }
+      pairs = pad;
+    }
+    V u, v, p[3];
+    LoadUV(d, pairs, u, v);
+    PositionsAt<kRational, kBicubic, 1>(d, net, &u, &v, p);
+    if (count == L) {
+      hn::StoreInterleaved3(p[0], p[1], p[2], d, &out[k].x);
+    } else {
+      hn::StoreInterleaved3(p[0], p[1], p[2], d, tail);
+      std::copy(tail, tail + 3 * count, &out[k].x);
+    }
+  }
+}
+
 // Blocks per iteration of the bicubic kernels: two on AVX-512 (32 registers), and on AVX2 (16)
 // for polynomial nets; one where the second block's bases and quotient rule would only spill
 // (rational AVX2: 12% slower with two, polynomial 8% faster, interleaved runs).
@@ -533,6 +644,15 @@ size_t Dispatch(const BezierNetView& net, const glm::dvec2* uv, size_t n, Out ou
                    : Run<true, false, 1>(net, uv, n, out, fallback);
   return bicubic ? Run<false, true, CubicBlocks<false>()>(net, uv, n, out, fallback)
                  : Run<false, false, 1>(net, uv, n, out, fallback);
+}
+
+void EvaluatePositions(const BezierNetView& net, const glm::dvec2* uv, size_t n, glm::dvec3* out) {
+  const bool bicubic = net.degreeU == 3 && net.degreeV == 3;
+  if (net.rational)
+    return bicubic ? RunPositions<true, true, CubicBlocks<true>()>(net, uv, n, out)
+                   : RunPositions<true, false, 1>(net, uv, n, out);
+  return bicubic ? RunPositions<false, true, CubicBlocks<false>()>(net, uv, n, out)
+                 : RunPositions<false, false, 1>(net, uv, n, out);
 }
 
 size_t EvaluateRegular(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
@@ -558,6 +678,7 @@ namespace patchlight::detail {
 
 HWY_EXPORT(EvaluateRegular);
 HWY_EXPORT(EvaluateRegularRows);
+HWY_EXPORT(EvaluatePositions);
 HWY_EXPORT(ThisTarget);
 
 std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
@@ -568,6 +689,11 @@ std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv
 std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
                                       double* rows, std::size_t stride, std::uint32_t* fallback) {
   return HWY_DYNAMIC_DISPATCH(EvaluateRegularRows)(net, uv, n, rows, stride, fallback);
+}
+
+void EvaluateBezierPositions(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
+                             glm::dvec3* out) {
+  HWY_DYNAMIC_DISPATCH(EvaluatePositions)(net, uv, n, out);
 }
 
 std::vector<std::int64_t> BezierKernelTargets() {

@@ -61,6 +61,14 @@ std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv
 std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
                                       double* rows, std::size_t stride, std::uint32_t* fallback);
 
+/// The positions alone of the points uv[0..n) (clamped as above) into out[0..n): the same sums
+/// as EvaluateBezierRegular's P, so the same bits, at every point (nothing is handed back: a
+/// degenerate Jacobian matters to the normal only), but for the sign of a zero coordinate at
+/// the points EvaluateBezierRegular hands back, whose P the general path computes (the rational
+/// sphere's pole at v = −0.0: +0 here, −0 there). What dicing needs, at a third of the work.
+void EvaluateBezierPositions(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
+                             glm::dvec3* out);
+
 /// The Highway targets (HWY_AVX3, HWY_AVX2, ...) this build has kernels for and this CPU runs,
 /// best first. Tests and benchmarks force each with ForceVectorTargetsForTest
 /// (surfaces/vector_targets.h).

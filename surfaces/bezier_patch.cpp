@@ -391,6 +391,12 @@ void BezierPatch::EvaluateRows(std::span<const glm::dvec2> uv, double* rows,
   }
 }
 
+void BezierPatch::EvaluatePositions(std::span<const glm::dvec2> uv,
+                                    std::span<glm::dvec3> out) const {
+  PL_BEZIER_CHECK(out.size() == uv.size());
+  detail::EvaluateBezierPositions(NetView(), uv.data(), uv.size(), out.data());
+}
+
 SurfaceSample BezierPatch::EvaluateOne(glm::dvec2 uv, SecondDerivatives* second) const {
   const glm::dvec2 p(Clamp01(uv.x), Clamp01(uv.y));
   return EvaluateAt(p, second != nullptr, second);
@@ -489,6 +495,12 @@ void BezierPatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, dou
                                   std::size_t stride) const {
   PL_BEZIER_CHECK(patch >= 0 && patch < NumPatches());
   patches_[patch].EvaluateRows(uv, rows, stride);
+}
+
+void BezierPatchSet::EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                                       std::span<glm::dvec3> out) const {
+  PL_BEZIER_CHECK(patch >= 0 && patch < NumPatches());
+  patches_[patch].EvaluatePositions(uv, out);
 }
 
 Bounds3 BezierPatchSet::PatchBounds(int patch) const {

@@ -91,6 +91,8 @@ class BezierPatch {
   /// Evaluate's P, N and normalDefined into rows, the layout of PatchSet::EvaluateRows: the same
   /// kernels (the same bits), writing rows rather than whole samples.
   void EvaluateRows(std::span<const glm::dvec2> uv, double* rows, std::size_t stride) const;
+  /// Evaluate's P alone (the same bits but perhaps the sign of a zero: EvaluateBezierPositions).
+  void EvaluatePositions(std::span<const glm::dvec2> uv, std::span<glm::dvec3> out) const;
   /// One point, with second derivatives.
   SurfaceSample EvaluateOne(glm::dvec2 uv, SecondDerivatives* second = nullptr) const;
 
@@ -142,6 +144,8 @@ class BezierPatchSet final : public PatchSet {
                 std::span<SecondDerivatives> second = {}) const override;
   void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
                     std::size_t stride) const override;
+  void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                         std::span<glm::dvec3> out) const override;
   Bounds3 PatchBounds(int patch) const override;
 
   /// Patch `patch` (0 ≤ patch < NumPatches()).

@@ -41,6 +41,12 @@ void CompositePatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, 
   parts_[part]->EvaluateRows(local, uv, rows, stride);
 }
 
+void CompositePatchSet::EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                                          std::span<glm::dvec3> out) const {
+  const auto [part, local] = Locate(patch);
+  parts_[part]->EvaluatePositions(local, uv, out);
+}
+
 Bounds3 CompositePatchSet::PatchBounds(int patch) const {
   const auto [part, local] = Locate(patch);
   return parts_[part]->PatchBounds(local);

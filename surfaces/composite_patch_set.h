@@ -26,6 +26,8 @@ class CompositePatchSet final : public PatchSet {
                 std::span<SecondDerivatives> second = {}) const override;
   void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
                     std::size_t stride) const override;
+  void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                         std::span<glm::dvec3> out) const override;
   Bounds3 PatchBounds(int patch) const override;
   /// The part's trim of the patch (a trimmed free-form surface next to untrimmed cage faces).
   const PatchTrim* Trim(int patch) const override;

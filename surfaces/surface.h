@@ -139,6 +139,21 @@ class PatchSet {
     }
   }
 
+  /// Evaluate's positions alone: out[k] = P at uv[k] (out.size() == uv.size()), the same bits
+  /// as Evaluate's P but perhaps for the sign of a zero coordinate (BezierPatchSet's kernel:
+  /// surfaces/bezier_kernels.h). What dicing needs; the default goes through Evaluate, a set
+  /// with a vector kernel skips the derivatives and normals.
+  virtual void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                                 std::span<glm::dvec3> out) const {
+    constexpr std::size_t kChunk = 32;
+    SurfaceSample s[kChunk];
+    for (std::size_t first = 0; first < uv.size(); first += kChunk) {
+      const std::size_t n = std::min(kChunk, uv.size() - first);
+      Evaluate(patch, uv.subspan(first, n), std::span<SurfaceSample>(s, n));
+      for (std::size_t k = 0; k < n; ++k) out[first + k] = s[k].P;
+    }
+  }
+
   /// Conservative bounds of the patch (its control hull, or tighter).
   virtual Bounds3 PatchBounds(int patch) const = 0;
 

@@ -61,6 +61,10 @@ class TrimmedPatchSet final : public PatchSet {
                     std::size_t stride) const override {
     base_->EvaluateRows(patch, uv, rows, stride);
   }
+  void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                         std::span<glm::dvec3> out) const override {
+    base_->EvaluatePositions(patch, uv, out);
+  }
   Bounds3 PatchBounds(int patch) const override { return base_->PatchBounds(patch); }
 
   /// The patch's trim, or nullptr when the patch is untrimmed.

@@ -205,6 +205,54 @@ TEST(BezierKernelsTest, RowsAreEvaluateBitForBitOnEveryTarget) {
   EXPECT_GT(undefined, 0);
 }
 
+// The positions entry point (PatchSet::EvaluatePositions, what dicing calls: the positions
+// kernel alone, nothing handed back) gives Evaluate's P on every target, at every batch size,
+// and writes nothing past its n points; the default implementation (through Evaluate) gives
+// the same. Bit for bit, with the one exception the header states: a zero coordinate may differ
+// in sign (at the points the full kernels hand back, whose P the general path computes; here
+// the rational sphere's pole at v = −0.0 gives +0 against −0). Dicing projects positions, where
+// the sign of a zero does not matter.
+bool SameBitsButZeroSign(const glm::dvec3& a, const glm::dvec3& b) {
+  for (int c = 0; c < 3; ++c)
+    if (std::bit_cast<std::uint64_t>(a[c]) != std::bit_cast<std::uint64_t>(b[c]) &&
+        !(a[c] == 0.0 && b[c] == 0.0))
+      return false;
+  return true;
+}
+
+TEST(BezierKernelsTest, PositionsAreEvaluatesBitForBitOnEveryTarget) {
+  const BezierPatchSet set(Patches());
+  const EvaluateOnly plain(set);
+  const std::vector<glm::dvec2> uv = Points();
+  std::vector<std::vector<SurfaceSample>> expected(set.NumPatches());
+  for (int p = 0; p < set.NumPatches(); ++p)
+    for (const glm::dvec2& q : uv) expected[p].push_back(set.Patch(p).EvaluateOne(q));
+  const glm::dvec3 untouched(-12345.0);
+  for (std::int64_t target : detail::BezierKernelTargets()) {
+    const ForcedTarget forced(target);
+    const std::string name = detail::BezierKernelTargetName(target);
+    for (int p = 0; p < set.NumPatches(); ++p) {
+      for (size_t count = 1; count <= uv.size(); count += count < 40 ? 1 : 89) {
+        for (const PatchSet* source :
+             {static_cast<const PatchSet*>(&set), static_cast<const PatchSet*>(&plain)}) {
+          std::vector<glm::dvec3> out(count + 3, untouched);
+          source->EvaluatePositions(p, std::span(uv).subspan(0, count),
+                                    std::span(out).first(count));
+          for (size_t k = 0; k < out.size(); ++k)
+            ASSERT_TRUE(k < count ? SameBitsButZeroSign(out[k], expected[p][k].P)
+                                  : SameBits(out[k], untouched))
+                << name << " patch " << p << " (" << set.Patch(p).DegreeU() << "x"
+                << set.Patch(p).DegreeV() << (set.Patch(p).IsRational() ? " rational" : "")
+                << ") batch of " << count << " point " << k
+                << (source == &set ? " (kernel)" : " (default)") << ": " << out[k].x << ","
+                << out[k].y << "," << out[k].z << " against " << expected[p][k].P.x << ","
+                << expected[p][k].P.y << "," << expected[p][k].P.z;
+        }
+      }
+    }
+  }
+}
+
 TEST(BezierKernelsTest, DegeneratePointsGetTheLimitNormalOnEveryTarget) {
   // Independent of the general path: the sphere's poles are (0,0,±1) and the teapot's knob
   // (patches 20-23) has a vertical normal along its collapsed v = 0 edge.
