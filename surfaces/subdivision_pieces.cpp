@@ -519,6 +519,20 @@ void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, g
   VisitPieces(face, st, origin, scale, single, run);
 }
 
+void SubdivisionPieces::EvaluatePositions(int face, std::span<const glm::dvec2> st,
+                                          glm::dvec2 origin, double scale, double lengthScale,
+                                          std::span<glm::dvec3> out) const {
+  const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
+                          const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {
+    SurfaceSample o;
+    EvaluateSingle(part, h, piece, uv, s, scale, lengthScale, o, nullptr);
+    out[k] = o.P;
+  };
+  const auto run = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv, std::size_t k0,
+                       double) { bezier.EvaluatePositions(uv, out.subspan(k0, uv.size())); };
+  VisitPieces(face, st, origin, scale, single, run);
+}
+
 std::size_t SubdivisionPieces::MemoryBytes() const {
   std::size_t bytes = 0;
   for (const Part& part : parts_) {

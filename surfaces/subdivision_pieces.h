@@ -104,6 +104,12 @@ class SubdivisionPieces {
   void EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
                     double lengthScale, double* rows, std::size_t stride) const;
 
+  /// Evaluate's P alone (what dicing needs): Bézier pieces through the positions kernel
+  /// (surfaces/bezier_kernels.h: the same bits but perhaps the sign of a zero), the others
+  /// through their single-point evaluation.
+  void EvaluatePositions(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
+                         double lengthScale, std::span<glm::dvec3> out) const;
+
   /// Bytes kept for evaluation (the patch table's parameters and the pieces' points).
   std::size_t MemoryBytes() const;
 

@@ -484,6 +484,21 @@ void SubdivisionSurface::EvaluateRows(int patch, std::span<const glm::dvec2> uv,
   }
 }
 
+void SubdivisionSurface::EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                                           std::span<glm::dvec3> out) const {
+  assert(patch >= 0 && patch < NumPatches());
+  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
+  const FaceRecord& rec = impl_->faces[pf.face];
+  if (!rec.bezier.empty()) {
+    rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].EvaluatePositions(uv, out);
+  } else if (rec.pieces) {
+    const PatchPlace place = PlaceInFace(rec, pf);
+    impl_->pieces->EvaluatePositions(pf.face, uv, place.origin, place.scale, rec.lengthScale, out);
+  } else {
+    PatchSet::EvaluatePositions(patch, uv, out);
+  }
+}
+
 Bounds3 SubdivisionSurface::PatchBounds(int patch) const {
   assert(patch >= 0 && patch < NumPatches());
   return impl_->faces[impl_->patchFaces[patch].face].bounds;

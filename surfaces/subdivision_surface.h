@@ -143,6 +143,9 @@ class SubdivisionSurface final : public PatchSet {
   /// Evaluate's rows: regular faces and Far's Bézier pieces write them from the vector kernels.
   void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
                     std::size_t stride) const override;
+  /// Evaluate's P alone: regular faces and Far's Bézier pieces from the positions kernel.
+  void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
+                         std::span<glm::dvec3> out) const override;
   /// The bounds of all Bfr patch points of the patch's face (a convex hull that contains it).
   Bounds3 PatchBounds(int patch) const override;
 

@@ -174,7 +174,9 @@ TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
   // against one piece (subdivision_pieces.cpp: PieceFinder); the answers must be FindPatch's
   // for every point, so a batch gives what each of its points gives alone, bit for bit. The
   // rows (EvaluateRows, what per-sample lighting reads) carry Evaluate's P, N and
-  // normalDefined exactly. Whole batches, the box's points alone, and single points.
+  // normalDefined exactly, and the positions (EvaluatePositions, what dicing reads) its P
+  // (compared by value: a zero's sign may differ, surfaces/bezier_kernels.h). Whole batches,
+  // the box's points alone, and single points.
   const std::vector<glm::dvec2> uv = BatchPoints();
   constexpr std::size_t kBox = 12;  // the last 5·12 points are the boxes
   for (const std::string& name : kCatmarkShapes) {
@@ -182,9 +184,11 @@ TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
     ASSERT_TRUE(fast) << name;
     std::vector<SurfaceSample> batch(uv.size()), one(1);
     std::vector<double> rows(kSampleRows * uv.size());
+    std::vector<glm::dvec3> positions(uv.size());
     for (int patch = 0; patch < fast->NumPatches(); ++patch) {
       fast->Evaluate(patch, uv, batch);
       fast->EvaluateRows(patch, uv, rows.data(), uv.size());
+      fast->EvaluatePositions(patch, uv, positions);
       for (std::size_t k = 0; k < uv.size(); ++k) {
         fast->Evaluate(patch, std::span(uv).subspan(k, 1), one);
         const std::string where =
@@ -194,6 +198,7 @@ TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
         WriteSampleRows(one[0], alone, 1);
         for (int c = 0; c < kSampleRows; ++c)
           ASSERT_EQ(rows[c * uv.size() + k], alone[c]) << where << " row " << c;
+        ASSERT_TRUE(positions[k] == one[0].P) << where << " position";
       }
       for (std::size_t first = uv.size() - 5 * kBox; first < uv.size(); first += kBox) {
         std::vector<SurfaceSample> box(kBox);
