@@ -125,16 +125,32 @@ glm::dvec3 NormalizeOr(const glm::dvec3& v, const glm::dvec3& fallback) {
 // sc.start[p+1]), in increasing sample index. Returns the number of hit samples.
 uint32_t GroupByPatch(std::span<const uint32_t> id, size_t numPatches, ShadingScratch& sc) {
   const size_t n = id.size();
+  // Runs of equal ids (a pixel's samples mostly show one patch, the background comes in long
+  // stretches): one count and one block of indices per run, instead of a counter incremented
+  // (and a cursor advanced) per sample, each waiting for the one before when ids repeat.
+  sc.runs.clear();
   sc.start.assign(numPatches + 1, 0);
-  for (size_t k = 0; k < n; ++k)
-    if (id[k] != kNoHit) ++sc.start[id[k] + 1];
+  for (size_t k = 0; k < n;) {
+    const uint32_t p = id[k];
+    size_t e = k + 1;
+    while (e < n && id[e] == p) ++e;
+    sc.runs.push_back(uint32_t(k));
+    if (p != kNoHit) sc.start[p + 1] += uint32_t(e - k);
+    k = e;
+  }
+  sc.runs.push_back(uint32_t(n));
   for (size_t p = 0; p < numPatches; ++p) sc.start[p + 1] += sc.start[p];
   const uint32_t hits = sc.start[numPatches];
   sc.order.resize(hits);
-  // Scatter with a running cursor per patch.
+  // Each run's indices at its patch's cursor: every group in increasing sample order.
   sc.cursor.assign(sc.start.begin(), sc.start.end() - 1);
-  for (size_t k = 0; k < n; ++k)
-    if (id[k] != kNoHit) sc.order[sc.cursor[id[k]]++] = uint32_t(k);
+  for (size_t r = 0; r + 1 < sc.runs.size(); ++r) {
+    const uint32_t k0 = sc.runs[r], k1 = sc.runs[r + 1], p = id[k0];
+    if (p == kNoHit) continue;
+    uint32_t* const out = sc.order.data() + sc.cursor[p];
+    for (uint32_t k = k0; k < k1; ++k) out[k - k0] = k;
+    sc.cursor[p] += k1 - k0;
+  }
   return hits;
 }
 

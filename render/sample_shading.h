@@ -111,6 +111,7 @@ bool ShadesPerPixel(RenderMode mode, ShadeFrequency shade);
 /// Reusable per-thread buffers (no allocation per sample).
 struct ShadingScratch {
   std::vector<uint32_t> start, cursor, order;
+  std::vector<uint32_t> runs;      ///< GroupByPatch: the first sample of each run of equal ids
   std::vector<uint32_t> runStart;  ///< per shading point, its first sample in the patch's run
   std::vector<glm::dvec2> uv;
   std::vector<glm::dvec3> targets;  ///< per shading point: its samples' mean (x, y, depth)
