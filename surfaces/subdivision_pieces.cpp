@@ -28,8 +28,12 @@ namespace Far = OpenSubdiv::Far;
 // Points of a Gregory-basis patch (Far::PatchDescriptor::GREGORY_BASIS).
 constexpr int kGregoryPoints = 20;
 
-// Quads per refiner (SubdivisionPieces' constructor).
-constexpr std::size_t kFacesPerBatch = 128;
+// Quads per refiner (SubdivisionPieces' constructor). Batches cost unequal time (faces along
+// semi-sharp creases refine to depth 6), so on two cores 128 left one core idle for about a
+// fifth of the car's pieces; 32 balance better and refine less around each batch: the car's
+// render 3.3% and 3.5% less wall (2.4% and 1.1% less CPU; 21 and 15 interleaved runs), peak
+// 95 -> 85 MB. 16 is slower again: each batch builds a refiner of the whole cage.
+constexpr std::size_t kFacesPerBatch = 32;
 
 // Regular pieces down to this depth become Bézier patches for the vector kernels; deeper ones
 // (the strips along semi-sharp creases, ~97% of the car's pieces over ~3% of its area) are
