@@ -79,6 +79,20 @@ void BM_RasterizeTile(benchmark::State& state, std::int64_t target) {
 }
 BENCHMARK_CAPTURE(BM_RasterizeTile, best, std::int64_t{0});
 
+// The jitter alone (TileSamples::Reset of a 34x34-pixel region at 16 spp), the per-tile cost
+// every render pays before it rasterizes.
+void BM_JitterTile(benchmark::State& state) {
+  SampleRegion region{.x0 = 943, .y0 = 523, .width = 34, .height = 34, .strata = 4};
+  TileSamples samples;
+  uint32_t seed = 0;
+  for (auto _ : state) {
+    samples.Reset(region, seed++);
+    benchmark::DoNotOptimize(samples.x.data());
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(region.NumSamples()));
+}
+BENCHMARK(BM_JitterTile);
+
 const bool kRasterTargetsRegistered = [] {
   for (const std::int64_t target : detail::RasterKernelTargets()) {
     const std::string name = std::string("BM_RasterizeTile/") + hwy::TargetName(target);

@@ -282,6 +282,14 @@ HWY_INLINE VU MixLanes(VU x, VU m1, VU m2) {
   return hn::Xor(x, hn::ShiftRight<16>(x));
 }
 
+// 0, 1, 2, ... in the lanes, as a constant: hn::Iota(d, first) with a first known only at run
+// time stores the lanes one by one and reloads them as a vector, which cannot forward from
+// those stores and stalls (perf put 20% of the jitter there); adding first to this is the same.
+template <class DU>
+HWY_INLINE hn::Vec<DU> LaneIndices(DU du) {
+  return hn::Iota(du, 0);
+}
+
 // Samples [s, count) of a pixel with hash `ph`, Lanes(d) at a time while a whole vector
 // remains (OffsetFromPixelHash per lane); advances s.
 template <class D>
@@ -300,7 +308,8 @@ HWY_INLINE void JitterVectors(D d, uint32_t ph, const float* column, const float
     return hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<8>(h))), unit);
   };
   for (; s + n <= count; s += n) {
-    const auto h = MixLanes(hn::Xor(vph, hn::Mul(hn::Iota(du, uint32_t(s)), multiplier)), m1, m2);
+    const auto index = hn::Add(LaneIndices(du), hn::Set(du, uint32_t(s)));
+    const auto h = MixLanes(hn::Xor(vph, hn::Mul(index, multiplier)), m1, m2);
     const auto jx = unitFloat(h), jy = unitFloat(MixLanes(hn::Xor(h, second), m1, m2));
     const auto ox = hn::Mul(hn::Add(hn::LoadU(d, column + s), jx), vinv);
     const auto oy = hn::Mul(hn::Add(hn::LoadU(d, row + s), jy), vinv);
@@ -329,7 +338,7 @@ void JitterSamplesImpl(TileSamples& ts, uint32_t seed) {
   for (int j = 0; j < r.height; ++j) {
     const auto py = hn::Set(du, uint32_t(r.y0 + j));
     for (size_t i = 0; i < rowHash.size(); i += lanes) {
-      const auto px = hn::Iota(du, uint32_t(r.x0) + uint32_t(i));
+      const auto px = hn::Add(LaneIndices(du), hn::Set(du, uint32_t(r.x0) + uint32_t(i)));
       hn::StoreU(MixLanes(hn::Xor(MixLanes(hn::Xor(seedHash, px), m1, m2), py), m1, m2), du,
                  rowHash.data() + i);
     }
