@@ -163,11 +163,7 @@ void ResolvePixels(const TileSamples& samples, const std::vector<glm::vec3>& col
     setup.spp = spp;
     setup.slots = slots;
     setup.taps = taps;
-    setup.xTable = filter.PaddedX();
-    setup.yTable = filter.PaddedY();
-    setup.margin = float(m);
-    setup.radius = filter.Radius();
-    setup.cellsPerPixel = FilterTable::Cells1DPerPixel();
+    filter.DescribeTaps(&setup);
     setup.wx = wx;
     setup.wy = wy;
     setup.channels = channels;

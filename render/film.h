@@ -5,6 +5,7 @@
 // the filters' own are not).
 #pragma once
 
+#include "render/film_kernels.h"
 #include "render/image.h"
 #include "render/options.h"
 #include "render/rasterizer.h"
@@ -37,11 +38,16 @@ class FilterTable {
   /// before its own (left or above), e = −Margin()..Margin(). One table lookup per tap.
   void TapsX(float offset, float* out, size_t stride) const { Taps(xTaps_, offset, out, stride); }
   void TapsY(float offset, float* out, size_t stride) const { Taps(yTaps_, offset, out, stride); }
-  /// The padded tables TapsX and TapsY read, and their cells per pixel: what the resolve's
-  /// vector set-up (render/film_kernels.h) needs to compute the same taps itself.
-  const float* PaddedX() const { return xTaps_.data(); }
-  const float* PaddedY() const { return yTaps_.data(); }
-  static constexpr int Cells1DPerPixel() { return kCells1DPerPixel; }
+  /// Gives the resolve's vector set-up (render/film_kernels.h) what it needs to compute the
+  /// same taps itself: the padded tables TapsX and TapsY read, their cells per pixel, the
+  /// margin and the radius.
+  void DescribeTaps(detail::SeparableSetupJob* job) const {
+    job->xTable = xTaps_.data();
+    job->yTable = yTaps_.data();
+    job->margin = float(margin_);
+    job->radius = radius_;
+    job->cellsPerPixel = kCells1DPerPixel;
+  }
   /// Sample pixels a tile needs beyond its own on each side: ceil(radius − ½).
   int Margin() const { return margin_; }
   /// The (unnormalized) weight at offset (dx, dy) pixels from a pixel centre; 0 outside.

@@ -49,7 +49,7 @@ struct SeparableSetupJob {
   const std::uint8_t* used = nullptr;  ///< per sample pixel: 0 skips it (nothing written)
   std::size_t samplePixels = 0;
   int spp = 0, slots = 0, taps = 0;
-  /// The padded tables (FilterTable::PaddedX/PaddedY), the margin m and the radius.
+  /// The padded tables, the margin m and the radius (FilterTable::DescribeTaps fills them).
   const float* xTable = nullptr;
   const float* yTable = nullptr;
   float margin = 0.0f, radius = 0.0f;

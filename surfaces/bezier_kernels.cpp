@@ -444,6 +444,21 @@ HWY_INLINE void LoadUV(D d, const double* pairs, V& u, V& v) {
   v = Clamp01(d, v);
 }
 
+// A block of `count` ≤ Lanes points from uv, clamped; a partial block is padded with the patch
+// centre through `pad` (2·Lanes doubles).
+HWY_INLINE void LoadBlockUV(D d, const glm::dvec2* uv, size_t count, double* pad, V& u, V& v) {
+  const size_t L = hn::Lanes(d);
+  const double* pairs = &uv[0].x;
+  if (count < L) {
+    for (size_t l = 0; l < L; ++l) {
+      pad[2 * l] = l < count ? uv[l].x : 0.5;
+      pad[2 * l + 1] = l < count ? uv[l].y : 0.5;
+    }
+    pairs = pad;
+  }
+  LoadUV(d, pairs, u, v);
+}
+
 // Appends to `fallback` the indices first + l (l < count) of the lanes not finished.
 HWY_INLINE size_t Unfinished(D d, M regular, size_t first, size_t count, std::uint32_t* fallback) {
   if (hn::AllTrue(d, regular)) return 0;
@@ -489,16 +504,8 @@ size_t Run(const BezierNetView& net, const glm::dvec2* uv, size_t n, Out out,
   [[maybe_unused]] SurfaceSample* tail = reinterpret_cast<SurfaceSample*>(tailBytes);
   for (; k < n; k += L) {
     const size_t count = std::min(L, n - k);
-    const double* pairs = &uv[k].x;
-    if (count < L) {
-      for (size_t l = 0; l < L; ++l) {
-        pad[2 * l] = l < count ? uv[k + l].x : 0.5;
-        pad[2 * l + 1] = l < count ? uv[k + l].y : 0.5;
-      }
-      pairs = pad;
-    }
     V u, v;
-    LoadUV(d, pairs, u, v);
+    LoadBlockUV(d, uv + k, count, pad, u, v);
     Results res;
     Blocks<kRational, kBicubic, 1>(d, net, &u, &v, &res);
     if constexpr (kRows) {
@@ -605,16 +612,8 @@ void RunPositions(const BezierNetView& net, const glm::dvec2* uv, size_t n, glm:
   HWY_ALIGN double pad[2 * kMaxLanes], tail[3 * kMaxLanes];
   for (; k < n; k += L) {
     const size_t count = std::min(L, n - k);
-    const double* pairs = &uv[k].x;
-    if (count < L) {
-      for (size_t l = 0; l < L; ++l) {
-        pad[2 * l] = l < count ? uv[k + l].x : 0.5;
-        pad[2 * l + 1] = l < count ? uv[k + l].y : 0.5;
-      }
-      pairs = pad;
-    }
     V u, v, p[3];
-    LoadUV(d, pairs, u, v);
+    LoadBlockUV(d, uv + k, count, pad, u, v);
     PositionsAt<kRational, kBicubic, 1>(d, net, &u, &v, p);
     if (count == L) {
       hn::StoreInterleaved3(p[0], p[1], p[2], d, &out[k].x);

@@ -155,6 +155,15 @@ class EvaluateOnly final : public PatchSet {
   const BezierPatchSet& set_;
 };
 
+// Every patch of `set` at every point through the general path, one point at a time.
+std::vector<std::vector<SurfaceSample>> GeneralPath(const BezierPatchSet& set,
+                                                    const std::vector<glm::dvec2>& uv) {
+  std::vector<std::vector<SurfaceSample>> expected(set.NumPatches());
+  for (int p = 0; p < set.NumPatches(); ++p)
+    for (const glm::dvec2& q : uv) expected[p].push_back(set.Patch(p).EvaluateOne(q));
+  return expected;
+}
+
 // The rows entry point (PatchSet::EvaluateRows: the kernels storing P and N as rows, the general
 // path redoing the points they hand back) gives Evaluate's P, N and normalDefined bit for bit on
 // every target, at every batch size, and writes nothing past its n columns; the default
@@ -163,9 +172,7 @@ TEST(BezierKernelsTest, RowsAreEvaluateBitForBitOnEveryTarget) {
   const BezierPatchSet set(Patches());
   const EvaluateOnly plain(set);
   const std::vector<glm::dvec2> uv = Points();
-  std::vector<std::vector<SurfaceSample>> expected(set.NumPatches());
-  for (int p = 0; p < set.NumPatches(); ++p)
-    for (const glm::dvec2& q : uv) expected[p].push_back(set.Patch(p).EvaluateOne(q));
+  const std::vector<std::vector<SurfaceSample>> expected = GeneralPath(set, uv);
   auto sameRow = [](double a, double b) {
     return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
   };
@@ -224,9 +231,7 @@ TEST(BezierKernelsTest, PositionsAreEvaluatesBitForBitOnEveryTarget) {
   const BezierPatchSet set(Patches());
   const EvaluateOnly plain(set);
   const std::vector<glm::dvec2> uv = Points();
-  std::vector<std::vector<SurfaceSample>> expected(set.NumPatches());
-  for (int p = 0; p < set.NumPatches(); ++p)
-    for (const glm::dvec2& q : uv) expected[p].push_back(set.Patch(p).EvaluateOne(q));
+  const std::vector<std::vector<SurfaceSample>> expected = GeneralPath(set, uv);
   const glm::dvec3 untouched(-12345.0);
   for (std::int64_t target : detail::BezierKernelTargets()) {
     const ForcedTarget forced(target);

@@ -197,11 +197,7 @@ struct SetupTile {
     job.spp = spp;
     job.slots = slots;
     job.taps = taps;
-    job.xTable = filter.PaddedX();
-    job.yTable = filter.PaddedY();
-    job.margin = float(filter.Margin());
-    job.radius = filter.Radius();
-    job.cellsPerPixel = FilterTable::Cells1DPerPixel();
+    filter.DescribeTaps(&job);
     job.wx = o.wx.data();
     job.wy = o.wy.data();
     job.channels = o.channels.data();
