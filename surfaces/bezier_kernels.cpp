@@ -210,6 +210,16 @@ HWY_INLINE void CubicCoordinate(D d, const glm::dvec4* hom, int c, const CubicBa
   }
 }
 
+// A general-degree net's Bernstein bases and their derivatives at one block, in u and in v.
+struct GeneralBases {
+  HWY_ALIGN double bu[kMaxOrder * kMaxLanes], du[kMaxOrder * kMaxLanes];
+  HWY_ALIGN double bv[kMaxOrder * kMaxLanes], dv[kMaxOrder * kMaxLanes];
+  GeneralBases(D d, const BezierNetView& net, V u, V v) {
+    Bernstein(d, net.degreeU, u, bu, du);
+    Bernstein(d, net.degreeV, v, bv, dv);
+  }
+};
+
 // The jets of the net at B blocks of points (u[k], v[k]).
 template <bool kRational, bool kBicubic, int B>
 HWY_INLINE void JetsAt(D d, const BezierNetView& net, const V* u, const V* v, Jet* j) {
@@ -235,11 +245,9 @@ HWY_INLINE void JetsAt(D d, const BezierNetView& net, const V* u, const V* v, Je
   } else {
     static_assert(B == 1);
     const size_t L = hn::Lanes(d);
-    HWY_ALIGN double bu[kMaxOrder * kMaxLanes], du[kMaxOrder * kMaxLanes];
-    HWY_ALIGN double bv[kMaxOrder * kMaxLanes], dv[kMaxOrder * kMaxLanes];
+    const GeneralBases bases(d, net, u[0], v[0]);
+    const double *bu = bases.bu, *du = bases.du, *bv = bases.bv, *dv = bases.dv;
     const int nu = net.degreeU, nv = net.degreeV;
-    Bernstein(d, nu, u[0], bu, du);
-    Bernstein(d, nv, v[0], bv, dv);
     for (int i = 0; i <= nv; ++i) {
       V rx, ry, rz, rw, sx, sy, sz, sw;
       RowSums<kRational>(d, net.hom + i * (nu + 1), nu, bu, du, rx, ry, rz, rw, sx, sy, sz, sw);
@@ -561,11 +569,9 @@ HWY_INLINE void PositionsAt(D d, const BezierNetView& net, const V* u, const V* 
   } else {
     static_assert(B == 1);
     const size_t L = hn::Lanes(d);
-    HWY_ALIGN double bu[kMaxOrder * kMaxLanes], du[kMaxOrder * kMaxLanes];
-    HWY_ALIGN double bv[kMaxOrder * kMaxLanes], dv[kMaxOrder * kMaxLanes];
+    const GeneralBases bases(d, net, u[0], v[0]);
+    const double *bu = bases.bu, *bv = bases.bv;  // positions need no derivatives
     const int nu = net.degreeU, nv = net.degreeV;
-    Bernstein(d, nu, u[0], bu, du);
-    Bernstein(d, nv, v[0], bv, dv);
     constexpr int kC = kRational ? 4 : 3;  // a polynomial net's w is not needed
     // Row 0 overwrites the zeros (they only keep the compiler from seeing a read before a write).
     V a[4] = {hn::Zero(d), hn::Zero(d), hn::Zero(d), hn::Zero(d)};
