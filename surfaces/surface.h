@@ -130,13 +130,9 @@ class PatchSet {
   /// goes through Evaluate and transposes; a set with a vector kernel writes the rows directly.
   virtual void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
                             std::size_t stride) const {
-    constexpr std::size_t kChunk = 32;
-    SurfaceSample s[kChunk];
-    for (std::size_t first = 0; first < uv.size(); first += kChunk) {
-      const std::size_t n = std::min(kChunk, uv.size() - first);
-      Evaluate(patch, uv.subspan(first, n), std::span<SurfaceSample>(s, n));
-      for (std::size_t k = 0; k < n; ++k) WriteSampleRows(s[k], rows + first + k, stride);
-    }
+    EvaluateInChunks(patch, uv, [&](std::size_t k, const SurfaceSample& s) {
+      WriteSampleRows(s, rows + k, stride);
+    });
   }
 
   /// Evaluate's positions alone: out[k] = P at uv[k] (out.size() == uv.size()), the same bits
@@ -145,13 +141,7 @@ class PatchSet {
   /// with a vector kernel skips the derivatives and normals.
   virtual void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
                                  std::span<glm::dvec3> out) const {
-    constexpr std::size_t kChunk = 32;
-    SurfaceSample s[kChunk];
-    for (std::size_t first = 0; first < uv.size(); first += kChunk) {
-      const std::size_t n = std::min(kChunk, uv.size() - first);
-      Evaluate(patch, uv.subspan(first, n), std::span<SurfaceSample>(s, n));
-      for (std::size_t k = 0; k < n; ++k) out[first + k] = s[k].P;
-    }
+    EvaluateInChunks(patch, uv, [&](std::size_t k, const SurfaceSample& s) { out[k] = s.P; });
   }
 
   /// Conservative bounds of the patch (its control hull, or tighter).
@@ -173,6 +163,20 @@ class PatchSet {
     SurfaceSample s;
     Evaluate(patch, std::span<const glm::dvec2>(&uv, 1), std::span<SurfaceSample>(&s, 1));
     return s;
+  }
+
+ private:
+  // The default EvaluateRows and EvaluatePositions: Evaluate in chunks of 32 points on the
+  // stack, then use(k, sample of point k) for every point.
+  template <class Use>
+  void EvaluateInChunks(int patch, std::span<const glm::dvec2> uv, Use&& use) const {
+    constexpr std::size_t kChunk = 32;
+    SurfaceSample s[kChunk];
+    for (std::size_t first = 0; first < uv.size(); first += kChunk) {
+      const std::size_t n = std::min(kChunk, uv.size() - first);
+      Evaluate(patch, uv.subspan(first, n), std::span<SurfaceSample>(s, n));
+      for (std::size_t k = 0; k < n; ++k) use(first + k, s[k]);
+    }
   }
 };
 
