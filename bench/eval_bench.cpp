@@ -1,6 +1,7 @@
 // Evaluation kernels, in points per second: position + derivatives + exact normal of the
-// teapot's bicubic patches (the shading pass's hot call), the vector kernels per instruction
-// set and patch kind, and the Phong model per point (scalar, and batched per instruction set).
+// teapot's bicubic patches, the vector kernels per instruction set and patch kind, the float
+// rows per-sample shading reads (the shading pass's hot call), and the Phong model per point
+// (scalar, and batched per instruction set).
 // Timing lives here, never in ctest. Run: build/release/bench/patchlight_bench
 #include "shading/phong.h"
 #include "shading/phong_batch.h"
@@ -131,6 +132,40 @@ void BM_BezierKernel(benchmark::State& state, std::int64_t target, std::string k
           ->Arg(256)
           ->Arg(4096);
     }
+  }
+  return true;
+}();
+
+// The per-sample shading's call (PatchSet::EvaluateRows, float rows: EvaluateBezierShadingRows)
+// on one instruction set: the teapot's patches, batches of 256 (a tile's group of one patch),
+// points/s per core. Against BM_BezierKernel/<target>/bicubic/256, the double kernel's whole
+// samples, it shows what float lanes buy.
+void BM_BezierShadingRows(benchmark::State& state, std::int64_t target) {
+  std::string error;
+  const std::vector<BezierPatch> patches = BuiltinModel("builtin:teapot", &error)->Patches();
+  constexpr int kBatch = 256;
+  const std::vector<glm::dvec2> uv = RandomUV(kBatch);
+  std::vector<float> rows(kSampleRows * kBatch);
+  ForceVectorTargetsForTest(target);
+  if (detail::BezierKernelActiveTarget() != target) {
+    state.SkipWithError("target not selectable");
+    ForceVectorTargetsForTest(0);
+    return;
+  }
+  size_t patch = 0;
+  for (auto _ : state) {
+    patches[patch].EvaluateRows(uv, rows.data(), kBatch);
+    benchmark::DoNotOptimize(rows.data());
+    patch = (patch + 1) % patches.size();
+  }
+  ForceVectorTargetsForTest(0);
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+
+[[maybe_unused]] const bool kShadingRowsBenchmarks = [] {
+  for (std::int64_t target : detail::BezierKernelTargets()) {
+    const std::string name = "BM_BezierShadingRows/" + detail::BezierKernelTargetName(target);
+    benchmark::RegisterBenchmark(name.c_str(), BM_BezierShadingRows, target);
   }
   return true;
 }();

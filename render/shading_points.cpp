@@ -23,7 +23,7 @@ namespace patchlight::detail {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using D = hn::ScalableTag<double>;
+using D = hn::ScalableTag<float>;
 using V = hn::Vec<D>;
 using M = hn::Mask<D>;
 
@@ -33,21 +33,22 @@ HWY_INLINE V Dot(V ax, V ay, V az, V bx, V by, V bz) {
 
 // The rows (surface.h's SampleRow: P.xyz, N.xyz in object space, 1 where normalDefined) padded
 // from n to whole vectors with a point at the origin facing +z, then the world-space step.
-void RowsToShadingPointsImpl(double* soa, size_t n, const WorldFrame& f, float* out) {
+void RowsToShadingPointsImpl(float* soa, size_t n, const WorldFrame& f, float* out) {
   const D d;
-  const hn::Rebind<float, D> df;
   const size_t L = hn::Lanes(d);
   constexpr size_t kStride = kShadingPointsStride;
   enum { kPx = kSamplePx, kPy, kPz, kNx, kNy, kNz, kDefined, kRows };
   const size_t padded = (n + L - 1) / L * L;
   for (size_t k = n; k < padded; ++k) {
-    for (int c = 0; c < kRows; ++c) soa[c * kStride + k] = c == kNz || c == kDefined ? 1.0 : 0.0;
+    for (int c = 0; c < kRows; ++c) soa[c * kStride + k] = c == kNz || c == kDefined ? 1.0f : 0.0f;
   }
-  const glm::dmat4& m = f.worldFromObject;
-  const glm::dmat3& nm = f.normalFromObject;
-  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-  const V backX = hn::Set(d, f.backward.x), backY = hn::Set(d, f.backward.y),
-          backZ = hn::Set(d, f.backward.z);
+  const glm::mat4 m(f.worldFromObject);
+  const glm::mat3 nm(f.normalFromObject);
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V backX = hn::Set(d, float(f.backward.x)), backY = hn::Set(d, float(f.backward.y)),
+          backZ = hn::Set(d, float(f.backward.z));
+  const V eyeX = hn::Set(d, float(f.eye.x)), eyeY = hn::Set(d, float(f.eye.y)),
+          eyeZ = hn::Set(d, float(f.eye.z));
   for (size_t k = 0; k < padded; k += L) {
     auto row = [&](int c) { return hn::LoadU(d, soa + c * kStride + k); };
     const V x = row(kPx), y = row(kPy), z = row(kPz);
@@ -59,9 +60,7 @@ void RowsToShadingPointsImpl(double* soa, size_t n, const WorldFrame& f, float* 
     // V = (eye − P)/|eye − P|, or `backward` (orthographic, or P at the eye).
     V vx = backX, vy = backY, vz = backZ;
     if (!f.orthographic) {
-      const V dx = hn::Sub(hn::Set(d, f.eye.x), p[0]);
-      const V dy = hn::Sub(hn::Set(d, f.eye.y), p[1]);
-      const V dz = hn::Sub(hn::Set(d, f.eye.z), p[2]);
+      const V dx = hn::Sub(eyeX, p[0]), dy = hn::Sub(eyeY, p[1]), dz = hn::Sub(eyeZ, p[2]);
       const V len = hn::Sqrt(Dot(dx, dy, dz, dx, dy, dz));
       const M away = hn::Lt(zero, len);
       vx = hn::IfThenElse(away, hn::Div(dx, len), backX);
@@ -92,12 +91,12 @@ void RowsToShadingPointsImpl(double* soa, size_t n, const WorldFrame& f, float* 
     for (V& c : N) c = hn::IfThenElse(back, hn::Neg(c), c);
     const V rows[kShadingRows] = {p[0], p[1], p[2], N[0], N[1], N[2], vx, vy, vz};
     for (int c = 0; c < kShadingRows; ++c)
-      hn::StoreU(hn::DemoteTo(df, rows[c]), df, out + c * kShadingPointsStride + k);
+      hn::StoreU(rows[c], d, out + c * kShadingPointsStride + k);
   }
 }
 
 void ToShadingPointsImpl(const SurfaceSample* eval, size_t n, const WorldFrame& f, float* out) {
-  HWY_ALIGN double soa[kSampleRows * kShadingPointsStride];
+  HWY_ALIGN float soa[kSampleRows * kShadingPointsStride];
   for (size_t k = 0; k < n; ++k) WriteSampleRows(eval[k], soa + k, kShadingPointsStride);
   RowsToShadingPointsImpl(soa, n, f, out);
 }
@@ -118,7 +117,7 @@ void ToShadingPoints(const SurfaceSample* eval, std::size_t n, const WorldFrame&
   HWY_DYNAMIC_DISPATCH(ToShadingPointsImpl)(eval, n, frame, out);
 }
 
-void RowsToShadingPoints(double* rows, std::size_t n, const WorldFrame& frame, float* out) {
+void RowsToShadingPoints(float* rows, std::size_t n, const WorldFrame& frame, float* out) {
   HWY_DYNAMIC_DISPATCH(RowsToShadingPointsImpl)(rows, n, frame, out);
 }
 
@@ -127,20 +126,20 @@ std::vector<std::int64_t> ShadingPointsTargets() {
 }
 
 ShadingPoint ShadingPointOf(const SurfaceSample& s, const WorldFrame& f) {
-  const glm::dvec3 P = glm::dvec3(f.worldFromObject * glm::dvec4(s.P, 1.0));
-  glm::dvec3 V = f.backward;
+  const glm::vec3 P = glm::vec3(glm::mat4(f.worldFromObject) * glm::vec4(glm::vec3(s.P), 1.0f));
+  glm::vec3 V(f.backward);
   if (!f.orthographic) {
-    const glm::dvec3 d = f.eye - P;
-    const double len = glm::length(d);
-    if (len > 0.0) V = d / len;
+    const glm::vec3 d = glm::vec3(f.eye) - P;
+    const float len = glm::length(d);
+    if (len > 0.0f) V = d / len;
   }
-  const glm::dvec3 exact = f.normalFromObject * s.N;
+  const glm::vec3 exact = glm::mat3(f.normalFromObject) * glm::vec3(s.N);
   const bool defined = s.normalDefined && std::isfinite(exact.x) && std::isfinite(exact.y) &&
-                       std::isfinite(exact.z) && glm::length(exact) > 0.0;
-  glm::dvec3 N = defined ? glm::normalize(exact) : V;
+                       std::isfinite(exact.z) && glm::length(exact) > 0.0f;
+  glm::vec3 N = defined ? glm::normalize(exact) : V;
   if (defined && f.flipNormals) N = -N;
-  if (glm::dot(N, V) < 0.0) N = -N;
-  return ShadingPoint{glm::vec3(P), glm::vec3(N), glm::vec3(V)};
+  if (glm::dot(N, V) < 0.0f) N = -N;
+  return ShadingPoint{P, N, V};
 }
 
 }  // namespace detail
@@ -178,7 +177,7 @@ void LightPatchSamples(const PatchSet& surface, int patch, std::span<const glm::
                        const std::uint32_t* where, glm::vec3* colour) {
   constexpr std::size_t kBatch = detail::kShadingPointsMaxBatch;
   constexpr std::size_t kStride = detail::kShadingPointsStride;
-  alignas(64) double rows[kSampleRows * kStride];
+  alignas(64) float rows[kSampleRows * kStride];
   alignas(64) float points[kShadingRows * kStride];
   for (std::size_t first = 0; first < uv.size(); first += kBatch) {
     const std::size_t n = std::min(kBatch, uv.size() - first);

@@ -4,11 +4,14 @@
 // toward the viewer, and the batch is lit by ShadeBatch (shading/phong_batch.h).
 //
 // Principles:
-//  - The world-space step is double precision, as the geometry is, and rounds to float once,
-//    at the end, for the lighting (float: see phong_batch.h). Its vector kernel (Highway, one
-//    per instruction set, chosen at run time) repeats ShadingPointOf's operations in the same
-//    order without fused multiply-adds, so its floats are ShadingPointOf's bit for bit on every
-//    target; ShadingPointOf is the rule the shading pass has always applied one point at a time.
+//  - The world-space step is float, the lighting's precision (phong_batch.h): the samples' P and
+//    N are rounded to float (the rows of PatchSet::EvaluateRows are float already), and so are
+//    the frame's matrices, eye and backward. Its vector kernel (Highway, one per instruction
+//    set, chosen at run time; 16 points per AVX-512 vector) repeats ShadingPointOf's operations
+//    in the same order without fused multiply-adds, so its floats are ShadingPointOf's bit for
+//    bit on every target; ShadingPointOf is the rule applied one point at a time. Float moves a
+//    world-space point by a few units in the last place of its coordinates and a direction by
+//    ~1e-7 rad, under the lighting's own rounding (~1e-5 of a colour).
 //  - A sample with no normal (normalDefined false, or one that does not survive the transform:
 //    non-finite or zero) is lit facing the viewer (N = V).
 //  - Internal to render/. Thread-safe; no allocation.
@@ -63,7 +66,8 @@ inline constexpr std::size_t kShadingPointsStride = kShadingPointsMaxBatch + 16;
 
 /// One sample's shading point, the scalar rule: P and V = Camera::ToEye(P) in world space, N the
 /// normalized (M⁻¹)ᵀ·N (V where undefined), negated for flipNormals where defined, then turned
-/// toward V (negated where N·V < 0); all in double, rounded to float at the end.
+/// toward V (negated where N·V < 0); all in float, from the sample and the frame rounded to
+/// float.
 ShadingPoint ShadingPointOf(const SurfaceSample& s, const WorldFrame& frame);
 
 /// ShadingPointOf of eval[0..n), n ≤ kShadingPointsMaxBatch, into the rows of
@@ -74,7 +78,7 @@ void ToShadingPoints(const SurfaceSample* eval, std::size_t n, const WorldFrame&
 /// ToShadingPoints of n ≤ kShadingPointsMaxBatch samples given as rows (surface.h's SampleRow
 /// layout, row stride kShadingPointsStride); rows n up to a whole vector are overwritten with
 /// padding.
-void RowsToShadingPoints(double* rows, std::size_t n, const WorldFrame& frame, float* out);
+void RowsToShadingPoints(float* rows, std::size_t n, const WorldFrame& frame, float* out);
 
 /// The Highway targets this build has kernels for and this CPU runs, best first.
 std::vector<std::int64_t> ShadingPointsTargets();

@@ -11,7 +11,10 @@
 // One pass per block of Lanes points, everything in registers: the bases, the jet, the quotient
 // rule, the normal, then either a transpose of the twelve result vectors into the caller's
 // SurfaceSample array (full-width stores of whole samples), or, for the shading's rows entry
-// point, P and N stored as they are, one row per coordinate (no transpose either way).
+// point, P and N rounded to float and stored as they are, one row per coordinate (no transpose
+// either way). The shading rows of a bicubic polynomial net are computed in float lanes instead
+// (the same sums, twice the points per vector), where the normal is well-conditioned; the
+// double kernel redoes the other points (surfaces/bezier_kernels.h has the rule and bounds).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "surfaces/bezier_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -22,6 +25,7 @@
 #include "surfaces/normal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <type_traits>
 #include <utility>
 
@@ -163,13 +167,17 @@ HWY_NOINLINE void Bernstein(D d, int n, V t, double* b, double* db) {
 // The cubic basis, Bernstein(3) in closed form with the recurrence's operations: B^2 = [s², s·t +
 // t·s, t²], B^3_i = s·B^2_i + t·B^2_{i−1}, B^3_i' = 3·(B^2_{i−1} − B^2_i). (At degree 3 the
 // recurrence computes s·t + t·s for B^2_1 and skips only zero terms.)
-struct CubicBasis {
-  V b[4], d[4];
+// In double for the exact kernels, in float for the shading rows' (DT is the lane type's tag).
+template <class DT>
+struct CubicBasisOf {
+  hn::Vec<DT> b[4], d[4];
 };
+using CubicBasis = CubicBasisOf<D>;
 
-HWY_INLINE CubicBasis Cubic(D d, V t) {
-  const V s = hn::Sub(hn::Set(d, 1.0), t), zero = hn::Zero(d), three = hn::Set(d, 3.0);
-  const V q0 = hn::Mul(s, s), q1 = hn::Add(hn::Mul(s, t), hn::Mul(t, s)), q2 = hn::Mul(t, t);
+template <class DT, class VT = hn::Vec<DT>>
+HWY_INLINE CubicBasisOf<DT> Cubic(DT d, VT t) {
+  const VT s = hn::Sub(hn::Set(d, 1), t), zero = hn::Zero(d), three = hn::Set(d, 3);
+  const VT q0 = hn::Mul(s, s), q1 = hn::Add(hn::Mul(s, t), hn::Mul(t, s)), q2 = hn::Mul(t, t);
   return {{hn::Mul(s, q0), hn::Add(hn::Mul(s, q1), hn::Mul(t, q0)),
            hn::Add(hn::Mul(s, q2), hn::Mul(t, q1)), hn::Mul(t, q2)},
           {hn::Mul(three, hn::Sub(zero, q0)), hn::Mul(three, hn::Sub(q0, q1)),
@@ -179,16 +187,17 @@ HWY_INLINE CubicBasis Cubic(D d, V t) {
 // One coordinate c (0..3 = x, y, z, w) of the jets of a bicubic net at B blocks, row by row:
 // the row sums r = Σ_j B_j(u)·H_ij.c and ru = Σ_j B_j'(u)·H_ij.c, folded into a = Σ_i B_i(v)·r,
 // au = Σ_i B_i(v)·ru and av = Σ_i B_i'(v)·r. One coordinate at a time keeps few sums live
-// (3 + 2 per block), so two blocks' bases fit in the registers beside them.
-template <int B>
-HWY_INLINE void CubicCoordinate(D d, const glm::dvec4* hom, int c, const CubicBasis* cu,
-                                const CubicBasis* cv, V* a, V* au, V* av) {
+// (3 + 2 per block), so two blocks' bases fit in the registers beside them. The net is glm::dvec4
+// (double lanes) or glm::vec3 (float lanes).
+template <int B, class DT, class Net, class VT = hn::Vec<DT>>
+HWY_INLINE void CubicCoordinate(DT d, const Net* hom, int c, const CubicBasisOf<DT>* cu,
+                                const CubicBasisOf<DT>* cv, VT* a, VT* au, VT* av) {
   HWY_UNROLL(4)
   for (int i = 0; i < 4; ++i) {
-    V r[B], ru[B];
+    VT r[B], ru[B];
     HWY_UNROLL(4)
     for (int j = 0; j < 4; ++j) {
-      const V h = hn::Set(d, hom[4 * i + j][c]);
+      const VT h = hn::Set(d, hom[4 * i + j][c]);
       HWY_UNROLL(2)
       for (int k = 0; k < B; ++k) {
         r[k] = j == 0 ? hn::Mul(cu[k].b[0], h) : hn::Add(r[k], hn::Mul(cu[k].b[j], h));
@@ -423,24 +432,26 @@ HWY_INLINE void StoreSamples(DD d, const Results& res, SurfaceSample* out) {
   for (size_t p = 0; p < hn::Lanes(d); ++p) out[p].normalDefined = true;
 }
 
-// The rows output (EvaluateBezierRegularRows): P and N of a block straight into their rows, and
-// 1 in the defined row (the caller overwrites the points it redoes); no transpose. A partial
-// block writes its `count` lanes only.
+// The rows output (the double path of EvaluateBezierShadingRows): P and N of a block rounded to
+// float straight into their rows, and 1 in the defined row (the caller overwrites the points it
+// redoes); no transpose. A partial block writes its `count` lanes only.
 struct RowsOut {
-  double* rows;
+  float* rows;
   size_t stride;
 };
 
 HWY_INLINE void StoreRows(D d, const Results& res, const RowsOut& o, size_t first, size_t count) {
+  const hn::Rebind<float, D> df;
   const V r[kSampleRows] = {res.r[0],  res.r[1],  res.r[2],       res.r[9],
                             res.r[10], res.r[11], hn::Set(d, 1.0)};
   if (count == hn::Lanes(d)) {
-    for (int c = 0; c < kSampleRows; ++c) hn::StoreU(r[c], d, o.rows + c * o.stride + first);
+    for (int c = 0; c < kSampleRows; ++c)
+      hn::StoreU(hn::DemoteTo(df, r[c]), df, o.rows + c * o.stride + first);
     return;
   }
-  HWY_ALIGN double lanes[kMaxLanes];
+  HWY_ALIGN float lanes[kMaxLanes];
   for (int c = 0; c < kSampleRows; ++c) {
-    hn::Store(r[c], d, lanes);
+    hn::Store(hn::DemoteTo(df, r[c]), df, lanes);
     std::copy(lanes, lanes + count, o.rows + c * o.stride + first);
   }
 }
@@ -660,14 +671,193 @@ void EvaluatePositions(const BezierNetView& net, const glm::dvec2* uv, size_t n,
                  : RunPositions<false, false, 1>(net, uv, n, out);
 }
 
+// The shading rows of a bicubic polynomial net in float (EvaluateBezierShadingRows): the same
+// sums as the double kernel's, in float lanes (twice as many per vector), over the net less its
+// first control point. The derivatives do not see that shift, and without it a net far from the
+// origin would lose its differences to cancellation: the rounding errors scale with the net's
+// own size M (its largest local coordinate), not with its distance from the origin.
+using DF = hn::ScalableTag<float>;
+using VF = hn::Vec<DF>;
+using MF = hn::Mask<DF>;
+constexpr size_t kMaxFloatLanes = hn::MaxLanes(DF());
+
+struct FloatCubicNet {
+  glm::vec3 p[16];       // hom[i].xyz − hom[0].xyz, rounded to float
+  glm::vec3 origin;      // hom[0].xyz, rounded to float
+  float length2 = 0.0f;  // (kFloatRowsTolerance·M)², the float rule's floor for |Su|² and |Sv|²
+};
+
+FloatCubicNet FloatNet(const BezierNetView& net) {
+  FloatCubicNet f;
+  const glm::dvec3 origin(net.hom[0]);
+  double largest = 0.0;
+  for (int i = 0; i < 16; ++i) {
+    const glm::dvec3 local = glm::dvec3(net.hom[i]) - origin;
+    f.p[i] = glm::vec3(local);
+    largest = std::max({largest, std::abs(local.x), std::abs(local.y), std::abs(local.z)});
+  }
+  f.origin = glm::vec3(origin);
+  // A NaN or ∞ in the net (or a coordinate beyond float's range) makes the sums non-finite or
+  // the floor infinite: no lane passes the rule, the double path takes them all.
+  const double floor = double(kFloatRowsTolerance) * largest;
+  f.length2 = float(floor * floor);
+  return f;
+}
+
+// The float rule, per lane: the derivatives finite, |Su|² and |Sv|² above length2, and
+// |Su×Sv|² above kFloatRowsTolerance²·|Su|²·|Sv|² (the derivatives at least that far from
+// parallel), and not on a cone apex's edge; and the unit normal (Su×Sv)·(1/|Su×Sv|). A lane
+// that fails goes to the double kernel, so float handles only points whose normal is
+// well-conditioned (bezier_kernels.h has the bounds). A product that overflows or underflows
+// fails the rule, it does not pass it.
+HWY_INLINE MF FloatNormal(DF d, const BezierNetView& net, float length2, VF u, VF v, const VF* su,
+                          const VF* sv, VF* n) {
+  const VF cx = hn::Sub(hn::Mul(su[1], sv[2]), hn::Mul(sv[1], su[2]));
+  const VF cy = hn::Sub(hn::Mul(su[2], sv[0]), hn::Mul(sv[2], su[0]));
+  const VF cz = hn::Sub(hn::Mul(su[0], sv[1]), hn::Mul(sv[0], su[1]));
+  auto dot = [](VF x, VF y, VF z) {
+    return hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
+  };
+  const VF lu2 = dot(su[0], su[1], su[2]), lv2 = dot(sv[0], sv[1], sv[2]), c2 = dot(cx, cy, cz);
+  constexpr float kTol2 = kFloatRowsTolerance * kFloatRowsTolerance;
+  const VF floor = hn::Set(d, length2);
+  MF ok = hn::And(hn::Lt(floor, lu2), hn::Lt(floor, lv2));
+  ok = hn::And(ok, hn::Lt(hn::Mul(hn::Mul(hn::Set(d, kTol2), lu2), lv2), c2));
+  ok = hn::And(ok, hn::IsFinite(c2));
+  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  if (net.apex[0]) ok = hn::AndNot(hn::Eq(v, zero), ok);
+  if (net.apex[1]) ok = hn::AndNot(hn::Eq(u, one), ok);
+  if (net.apex[2]) ok = hn::AndNot(hn::Eq(v, one), ok);
+  if (net.apex[3]) ok = hn::AndNot(hn::Eq(u, zero), ok);
+  const VF inv = hn::Div(one, hn::Sqrt(c2));
+  n[0] = hn::Mul(cx, inv), n[1] = hn::Mul(cy, inv), n[2] = hn::Mul(cz, inv);
+  return ok;
+}
+
+// B blocks of float lanes from us/vs (already clamped) at `first`: P, N and 1 into the rows
+// (`count` ≤ B·Lanes of them; a partial block through a local buffer), and the indices of the
+// lanes the rule leaves into `redo`.
+template <int B>
+HWY_INLINE size_t FloatCubicPass(DF d, const BezierNetView& net, const FloatCubicNet& f,
+                                 const float* us, const float* vs, size_t first, size_t count,
+                                 float* rows, size_t stride, std::uint32_t* redo) {
+  const size_t L = hn::Lanes(d);
+  VF u[B], v[B];
+  CubicBasisOf<DF> cu[B], cv[B];
+  HWY_UNROLL(2)
+  for (int k = 0; k < B; ++k) {
+    u[k] = hn::Load(d, us + first + k * L), v[k] = hn::Load(d, vs + first + k * L);
+    cu[k] = Cubic(d, u[k]), cv[k] = Cubic(d, v[k]);
+  }
+  VF a[3][B], au[3][B], av[3][B];
+  for (int c = 0; c < 3; ++c) CubicCoordinate<B>(d, f.p, c, cu, cv, a[c], au[c], av[c]);
+  size_t numRedo = 0;
+  HWY_UNROLL(2)
+  for (int k = 0; k < B; ++k) {
+    const VF su[3] = {au[0][k], au[1][k], au[2][k]}, sv[3] = {av[0][k], av[1][k], av[2][k]};
+    VF n[3];
+    const MF ok = FloatNormal(d, net, f.length2, u[k], v[k], su, sv, n);
+    const VF r[kSampleRows] = {hn::Add(a[0][k], hn::Set(d, f.origin.x)),
+                               hn::Add(a[1][k], hn::Set(d, f.origin.y)),
+                               hn::Add(a[2][k], hn::Set(d, f.origin.z)),
+                               n[0],
+                               n[1],
+                               n[2],
+                               hn::Set(d, 1.0f)};
+    const size_t at = first + k * L;  // < count: the caller's blocks start inside the batch
+    const size_t lanes = std::min(L, count - at);
+    if (lanes == L) {
+      for (int c = 0; c < kSampleRows; ++c) hn::StoreU(r[c], d, rows + c * stride + at);
+    } else {
+      HWY_ALIGN float part[kMaxFloatLanes];
+      for (int c = 0; c < kSampleRows; ++c) {
+        hn::Store(r[c], d, part);
+        std::copy(part, part + lanes, rows + c * stride + at);
+      }
+    }
+    if (hn::AllTrue(d, ok)) continue;
+    HWY_ALIGN float left[kMaxFloatLanes];
+    hn::Store(hn::IfThenZeroElse(ok, hn::Set(d, 1.0f)), d, left);
+    for (size_t l = 0; l < lanes; ++l)
+      if (left[l] != 0.0f) redo[numRedo++] = static_cast<std::uint32_t>(at + l);
+  }
+  return numRedo;
+}
+
+// n ≤ kBezierKernelMaxBatch points of a bicubic polynomial net in float; returns how many it
+// leaves, their indices in `redo`.
+template <int kBlocks>
+size_t RunFloatCubicRows(const BezierNetView& net, const glm::dvec2* uv, size_t n, float* rows,
+                         size_t stride, std::uint32_t* redo) {
+  const DF d;
+  const size_t L = hn::Lanes(d);
+  const FloatCubicNet f = FloatNet(net);
+  // (u,v) loaded and clamped as the double kernels do it (NaN → 0), then rounded; the last
+  // block padded with the patch centre.
+  HWY_ALIGN float us[kBezierKernelMaxBatch + kMaxFloatLanes];
+  HWY_ALIGN float vs[kBezierKernelMaxBatch + kMaxFloatLanes];
+  const D dd;
+  const hn::Rebind<float, D> dh;
+  const size_t Ld = hn::Lanes(dd);
+  HWY_ALIGN double pad[2 * kMaxLanes];
+  size_t loaded = 0;
+  for (; loaded < n; loaded += Ld) {
+    V u, v;
+    LoadBlockUV(dd, uv + loaded, std::min(Ld, n - loaded), pad, u, v);
+    hn::StoreU(hn::DemoteTo(dh, u), dh, us + loaded);
+    hn::StoreU(hn::DemoteTo(dh, v), dh, vs + loaded);
+  }
+  const size_t padded = (n + L - 1) / L * L;
+  for (; loaded < padded; ++loaded) us[loaded] = vs[loaded] = 0.5f;
+  size_t numRedo = 0, k = 0;
+  if constexpr (kBlocks > 1)
+    for (; k + kBlocks * L <= padded; k += kBlocks * L)
+      numRedo += FloatCubicPass<kBlocks>(d, net, f, us, vs, k, n, rows, stride, redo + numRedo);
+  for (; k < padded; k += L)
+    numRedo += FloatCubicPass<1>(d, net, f, us, vs, k, n, rows, stride, redo + numRedo);
+  return numRedo;
+}
+
 size_t EvaluateRegular(const BezierNetView& net, const glm::dvec2* uv, size_t n, SurfaceSample* out,
                        std::uint32_t* fallback) {
   return Dispatch(net, uv, n, out, fallback);
 }
 
-size_t EvaluateRegularRows(const BezierNetView& net, const glm::dvec2* uv, size_t n, double* rows,
-                           size_t stride, std::uint32_t* fallback) {
-  return Dispatch(net, uv, n, RowsOut{rows, stride}, fallback);
+// Blocks per iteration of the float kernel: two on AVX-512 (256 points of the teapot: 391 M/s
+// against 356 M/s with one), one elsewhere (AVX2: 212 M/s against 173 M/s with two, whose
+// sums spill); BM_BezierShadingRows, one build of each.
+constexpr int FloatCubicBlocks() {
+  return HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3 ? 2 : 1;
+}
+
+// EvaluateBezierShadingRows: a bicubic polynomial net in float, the points the float rule leaves
+// through the double kernel (in one batch, into a local buffer, then into their rows), and the
+// points that one leaves to the caller; any other net through the double kernel alone.
+size_t ShadingRows(const BezierNetView& net, const glm::dvec2* uv, size_t n, float* rows,
+                   size_t stride, std::uint32_t* fallback) {
+  if (net.rational || net.degreeU != 3 || net.degreeV != 3)
+    return Dispatch(net, uv, n, RowsOut{rows, stride}, fallback);
+  constexpr size_t kChunk = kBezierKernelMaxBatch;
+  size_t numFallback = 0;
+  for (size_t first = 0; first < n; first += kChunk) {
+    const size_t m = std::min(kChunk, n - first);
+    std::uint32_t redo[kChunk];
+    const size_t numRedo =
+        RunFloatCubicRows<FloatCubicBlocks()>(net, uv + first, m, rows + first, stride, redo);
+    if (numRedo == 0) continue;
+    glm::dvec2 again[kChunk];
+    for (size_t i = 0; i < numRedo; ++i) again[i] = uv[first + redo[i]];
+    HWY_ALIGN float exact[kSampleRows * kChunk];
+    std::uint32_t general[kChunk];
+    const size_t numGeneral = Run<false, true, CubicBlocks<false>()>(
+        net, again, numRedo, RowsOut{exact, kChunk}, general);
+    for (size_t i = 0; i < numRedo; ++i)
+      for (int c = 0; c < kSampleRows; ++c)
+        rows[c * stride + first + redo[i]] = exact[c * kChunk + i];
+    for (size_t g = 0; g < numGeneral; ++g)
+      fallback[numFallback++] = static_cast<std::uint32_t>(first + redo[general[g]]);
+  }
+  return numFallback;
 }
 
 std::int64_t ThisTarget() {
@@ -682,7 +872,7 @@ HWY_AFTER_NAMESPACE();
 namespace patchlight::detail {
 
 HWY_EXPORT(EvaluateRegular);
-HWY_EXPORT(EvaluateRegularRows);
+HWY_EXPORT(ShadingRows);
 HWY_EXPORT(EvaluatePositions);
 HWY_EXPORT(ThisTarget);
 
@@ -691,9 +881,9 @@ std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv
   return HWY_DYNAMIC_DISPATCH(EvaluateRegular)(net, uv, n, out, fallback);
 }
 
-std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
-                                      double* rows, std::size_t stride, std::uint32_t* fallback) {
-  return HWY_DYNAMIC_DISPATCH(EvaluateRegularRows)(net, uv, n, rows, stride, fallback);
+std::size_t EvaluateBezierShadingRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
+                                      float* rows, std::size_t stride, std::uint32_t* fallback) {
+  return HWY_DYNAMIC_DISPATCH(ShadingRows)(net, uv, n, rows, stride, fallback);
 }
 
 void EvaluateBezierPositions(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,

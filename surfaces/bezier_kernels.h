@@ -11,8 +11,10 @@
 //  - Points the kernels do not finish: a non-finite derivative, a degenerate Jacobian (the
 //    normal comes from second derivatives, surfaces/normal.h) or a point on a cone apex's
 //    edge. Their indices are returned; the caller evaluates them the general way.
-//  - Double precision throughout: geometry is double by convention, and the degeneracy rule's
-//    tolerance (1.5e-8 relative) is below float's resolution.
+//  - Double precision, but for the shading rows of bicubic polynomial nets: geometry is double by
+//    convention, and the degeneracy rule's tolerance (1.5e-8 relative) is below float's
+//    resolution. Per-sample lighting reads float rows (EvaluateBezierShadingRows), and float
+//    evaluates them where the normal is well-conditioned, at twice the points per vector.
 //  - Internal to surfaces/: BezierPatch::Evaluate is the public door. Thread-safe.
 #pragma once
 
@@ -55,11 +57,40 @@ inline constexpr std::size_t kBezierKernelMaxBatch = 256;
 std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
                                   SurfaceSample* out, std::uint32_t* fallback);
 
-/// EvaluateBezierRegular's P, N and normalDefined as rows, the SampleRow layout of
-/// PatchSet::EvaluateRows: rows[c·stride + k], k < n (stride ≥ n; nothing else is written).
+/// The float rule's tolerance (EvaluateBezierShadingRows): the float kernel finishes a point
+/// only where |Su| and |Sv| exceed this fraction of the net's size M and the angle between
+/// them has a sine above it.
+inline constexpr float kFloatRowsTolerance = 1.0f / 64.0f;
+
+/// The float rows' P lies within kFloatRowsPositionBound·M of the double path's, plus two float
+/// roundings of |P| (the origin's and its addition): the float sums' error is a few dozen
+/// roundings of terms no larger than M, and the shift to the first control point is done in
+/// double.
+inline constexpr double kFloatRowsPositionBound = 2e-6;
+/// The float rows' N lies within this angle (rad) of the double path's: |Su| and |Sv| above
+/// kFloatRowsTolerance·M carry a relative error of a few dozen float roundings of M over |Su|,
+/// and a derivatives' angle's sine above kFloatRowsTolerance amplifies it at most by its
+/// inverse in the cross product's direction.
+inline constexpr double kFloatRowsNormalBound = 4e-5;
+
+/// What per-sample shading reads, P, N and normalDefined as float rows in the SampleRow layout
+/// of PatchSet::EvaluateRows: rows[c·stride + k], k < n (stride ≥ n; nothing else is written).
 /// kSampleDefined is 1 at every point; the caller redoes the `fallback` points and writes them.
-std::size_t EvaluateBezierRegularRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
-                                      double* rows, std::size_t stride, std::uint32_t* fallback);
+///  - Rational and general-degree nets: EvaluateBezierRegular's values (double), each rounded
+///    to float.
+///  - Bicubic polynomial nets (the teapot's, regular subdivision faces'): evaluated in float,
+///    the same operations in float lanes, twice as many per vector, over the net less its
+///    first control point (so the rounding scales with the net's size M, its largest local
+///    coordinate, not with its distance from the origin). Float finishes only the points whose
+///    normal is well-conditioned: |Su|, |Sv| > kFloatRowsTolerance·M and the derivatives'
+///    angle's sine above kFloatRowsTolerance; the double kernel takes the rest, bit for bit
+///    as above, and hands back the degenerate ones. The bounds against the double path are
+///    kFloatRowsPositionBound and kFloatRowsNormalBound (tests/bezier_kernels_test.cpp holds
+///    every target to them). The lighting that reads the rows is float, and the per-sample
+///    (u,v) are float micropolygon coordinates, whose own rounding moves the point by up to
+///    6e-8 of the patch's parameter range.
+std::size_t EvaluateBezierShadingRows(const BezierNetView& net, const glm::dvec2* uv, std::size_t n,
+                                      float* rows, std::size_t stride, std::uint32_t* fallback);
 
 /// The positions alone of the points uv[0..n) (clamped as above) into out[0..n): the same sums
 /// as EvaluateBezierRegular's P, so the same bits, at every point (nothing is handed back: a

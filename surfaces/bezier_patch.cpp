@@ -374,14 +374,14 @@ void BezierPatch::EvaluateBatched(std::span<const glm::dvec2> uv,
   }
 }
 
-void BezierPatch::EvaluateRows(std::span<const glm::dvec2> uv, double* rows,
+void BezierPatch::EvaluateRows(std::span<const glm::dvec2> uv, float* rows,
                                std::size_t stride) const {
   const detail::BezierNetView net = NetView();
   constexpr size_t kChunk = detail::kBezierKernelMaxBatch;
   std::array<std::uint32_t, kChunk> fallback;
   for (size_t first = 0; first < uv.size(); first += kChunk) {
     const size_t n = std::min(kChunk, uv.size() - first);
-    const size_t redo = detail::EvaluateBezierRegularRows(net, uv.data() + first, n, rows + first,
+    const size_t redo = detail::EvaluateBezierShadingRows(net, uv.data() + first, n, rows + first,
                                                           stride, fallback.data());
     for (size_t r = 0; r < redo; ++r) {
       const size_t k = first + fallback[r];
@@ -491,7 +491,7 @@ void BezierPatchSet::Evaluate(int patch, std::span<const glm::dvec2> uv,
   patches_[patch].Evaluate(uv, out, second);
 }
 
-void BezierPatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+void BezierPatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                                   std::size_t stride) const {
   PL_BEZIER_CHECK(patch >= 0 && patch < NumPatches());
   patches_[patch].EvaluateRows(uv, rows, stride);

@@ -88,9 +88,10 @@ class BezierPatch {
   /// whose results are bit for bit those of EvaluateOne, on every instruction set.
   void Evaluate(std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const;
-  /// Evaluate's P, N and normalDefined into rows, the layout of PatchSet::EvaluateRows: the same
-  /// kernels (the same bits), writing rows rather than whole samples.
-  void EvaluateRows(std::span<const glm::dvec2> uv, double* rows, std::size_t stride) const;
+  /// P, N and normalDefined as float rows, the layout of PatchSet::EvaluateRows: Evaluate's
+  /// values rounded, but for a bicubic polynomial net, evaluated in float within the bounds of
+  /// EvaluateBezierShadingRows (surfaces/bezier_kernels.h).
+  void EvaluateRows(std::span<const glm::dvec2> uv, float* rows, std::size_t stride) const;
   /// Evaluate's P alone (the same bits but perhaps the sign of a zero: EvaluateBezierPositions).
   void EvaluatePositions(std::span<const glm::dvec2> uv, std::span<glm::dvec3> out) const;
   /// One point, with second derivatives.
@@ -142,7 +143,7 @@ class BezierPatchSet final : public PatchSet {
   PatchDomain Domain(int) const override { return PatchDomain::Quad; }
   void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const override;
-  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                     std::size_t stride) const override;
   void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
                          std::span<glm::dvec3> out) const override;

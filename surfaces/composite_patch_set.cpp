@@ -35,7 +35,7 @@ void CompositePatchSet::Evaluate(int patch, std::span<const glm::dvec2> uv,
   parts_[part]->Evaluate(local, uv, out, second);
 }
 
-void CompositePatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+void CompositePatchSet::EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                                      std::size_t stride) const {
   const auto [part, local] = Locate(patch);
   parts_[part]->EvaluateRows(local, uv, rows, stride);

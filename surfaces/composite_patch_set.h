@@ -24,7 +24,7 @@ class CompositePatchSet final : public PatchSet {
   PatchDomain Domain(int patch) const override;
   void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const override;
-  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                     std::size_t stride) const override;
   void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
                          std::span<glm::dvec3> out) const override;

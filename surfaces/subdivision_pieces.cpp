@@ -509,7 +509,7 @@ void SubdivisionPieces::Evaluate(int face, std::span<const glm::dvec2> st, glm::
 }
 
 void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
-                                     double scale, double lengthScale, double* rows,
+                                     double scale, double lengthScale, float* rows,
                                      std::size_t stride) const {
   const auto single = [&](std::size_t k, const Part& part, const Far::PatchTable::PatchHandle& h,
                           const Piece& piece, glm::dvec2 uv, glm::dvec2 s) {

@@ -99,10 +99,11 @@ class SubdivisionPieces {
                 double lengthScale, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second) const;
 
-  /// Evaluate's P, N and normalDefined as rows, the layout of PatchSet::EvaluateRows (the same
-  /// values bit for bit; Bézier pieces write them straight from the vector kernels).
+  /// P, N and normalDefined as float rows, the layout of PatchSet::EvaluateRows: the Bézier
+  /// pieces straight from the float kernel (within the bounds of surfaces/bezier_kernels.h),
+  /// the others Evaluate's values rounded.
   void EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
-                    double lengthScale, double* rows, std::size_t stride) const;
+                    double lengthScale, float* rows, std::size_t stride) const;
 
   /// Evaluate's P alone (what dicing needs): Bézier pieces through the positions kernel
   /// (surfaces/bezier_kernels.h: the same bits but perhaps the sign of a zero), the others

@@ -468,7 +468,7 @@ void SubdivisionSurface::Evaluate(int patch, std::span<const glm::dvec2> uv,
   }
 }
 
-void SubdivisionSurface::EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+void SubdivisionSurface::EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                                       std::size_t stride) const {
   assert(patch >= 0 && patch < NumPatches());
   const SubdivisionPatchFace pf = impl_->patchFaces[patch];

@@ -140,8 +140,9 @@ class SubdivisionSurface final : public PatchSet {
   PatchDomain Domain(int patch) const override;
   void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                 std::span<SecondDerivatives> second = {}) const override;
-  /// Evaluate's rows: regular faces and Far's Bézier pieces write them from the vector kernels.
-  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+  /// Float rows (PatchSet::EvaluateRows): regular faces and Far's Bézier pieces write them from
+  /// the float kernel (surfaces/bezier_kernels.h), the others are Evaluate's values rounded.
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                     std::size_t stride) const override;
   /// Evaluate's P alone: regular faces and Far's Bézier pieces from the positions kernel.
   void EvaluatePositions(int patch, std::span<const glm::dvec2> uv,

@@ -70,7 +70,8 @@ struct SurfaceSample {
   bool normalDefined = false;
 };
 
-/// The rows of PatchSet::EvaluateRows: position, unit normal, and 1 where normalDefined (else 0).
+/// The rows of PatchSet::EvaluateRows: position, unit normal, and 1 where normalDefined (else 0),
+/// in float, the precision of the lighting that reads them (render/shading_points.h).
 enum SampleRow : int {
   kSamplePx,
   kSamplePy,
@@ -82,15 +83,16 @@ enum SampleRow : int {
   kSampleRows
 };
 
-/// One sample into rows: at[c·stride] for each SampleRow c.
-inline void WriteSampleRows(const SurfaceSample& s, double* at, std::size_t stride) {
-  at[kSamplePx * stride] = s.P.x;
-  at[kSamplePy * stride] = s.P.y;
-  at[kSamplePz * stride] = s.P.z;
-  at[kSampleNx * stride] = s.N.x;
-  at[kSampleNy * stride] = s.N.y;
-  at[kSampleNz * stride] = s.N.z;
-  at[kSampleDefined * stride] = s.normalDefined ? 1.0 : 0.0;
+/// One sample into rows, each value rounded to the nearest float: at[c·stride] for each
+/// SampleRow c.
+inline void WriteSampleRows(const SurfaceSample& s, float* at, std::size_t stride) {
+  at[kSamplePx * stride] = float(s.P.x);
+  at[kSamplePy * stride] = float(s.P.y);
+  at[kSamplePz * stride] = float(s.P.z);
+  at[kSampleNx * stride] = float(s.N.x);
+  at[kSampleNy * stride] = float(s.N.y);
+  at[kSampleNz * stride] = float(s.N.z);
+  at[kSampleDefined * stride] = s.normalDefined ? 1.0f : 0.0f;
 }
 
 /// Second derivatives at one (u,v).
@@ -124,11 +126,13 @@ class PatchSet {
   virtual void Evaluate(int patch, std::span<const glm::dvec2> uv, std::span<SurfaceSample> out,
                         std::span<SecondDerivatives> second = {}) const = 0;
 
-  /// Evaluates patch `patch` at every uv[k] into rows (structure of arrays, what batched
+  /// Evaluates patch `patch` at every uv[k] into float rows (structure of arrays, what batched
   /// shading reads): rows[c·stride + k] for each SampleRow c, stride ≥ uv.size(). The values
-  /// are Evaluate's bit for bit (kSampleDefined is 1 where normalDefined, else 0). The default
-  /// goes through Evaluate and transposes; a set with a vector kernel writes the rows directly.
-  virtual void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+  /// are Evaluate's rounded to float (WriteSampleRows), but where a set says otherwise: bicubic
+  /// polynomial Bézier patches are evaluated in float, within the bounds of
+  /// surfaces/bezier_kernels.h. The default goes through Evaluate and transposes; a set with a
+  /// vector kernel writes the rows directly.
+  virtual void EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                             std::size_t stride) const {
     EvaluateInChunks(patch, uv, [&](std::size_t k, const SurfaceSample& s) {
       WriteSampleRows(s, rows + k, stride);

@@ -57,7 +57,7 @@ class TrimmedPatchSet final : public PatchSet {
                 std::span<SecondDerivatives> second = {}) const override {
     base_->Evaluate(patch, uv, out, second);
   }
-  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, double* rows,
+  void EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                     std::size_t stride) const override {
     base_->EvaluateRows(patch, uv, rows, stride);
   }

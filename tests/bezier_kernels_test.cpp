@@ -4,7 +4,9 @@
 // same order, no fused multiply-add), so positions, derivatives and normals are compared bit
 // for bit, including the sign of zero, at regular points and at the points the kernels hand
 // back (the teapot's collapsed edges, the rational sphere's poles, a cone apex), in batches of
-// every size that splits differently into vector blocks.
+// every size that splits differently into vector blocks. The one exception is the float rows
+// per-sample shading reads (EvaluateBezierShadingRows): bicubic polynomial nets are evaluated in
+// float there, held to the header's stated bounds, at the origin and far from it.
 #include "surfaces/bezier_kernels.h"
 
 #include "surfaces/bezier_patch.h"
@@ -15,9 +17,11 @@
 #include <hwy/targets.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -164,52 +168,149 @@ std::vector<std::vector<SurfaceSample>> GeneralPath(const BezierPatchSet& set,
   return expected;
 }
 
-// The rows entry point (PatchSet::EvaluateRows: the kernels storing P and N as rows, the general
-// path redoing the points they hand back) gives Evaluate's P, N and normalDefined bit for bit on
-// every target, at every batch size, and writes nothing past its n columns; the default
-// implementation (through Evaluate) gives the same rows.
-TEST(BezierKernelsTest, RowsAreEvaluateBitForBitOnEveryTarget) {
+// The float rows (EvaluateBezierShadingRows: bicubic polynomial nets evaluated in float where
+// the normal is well-conditioned) are held to the header's bounds, kFloatRowsPositionBound·M
+// (M the net's size, its largest coordinate relative to its first control point) plus two
+// float roundings of |P| (the origin's and the sum's), and kFloatRowsNormalBound rad; the test
+// prints the largest errors met (P's beyond those roundings).
+constexpr double kRowsPositionBound = detail::kFloatRowsPositionBound;
+constexpr double kRowsNormalBound = detail::kFloatRowsNormalBound;
+
+bool IsFloatNet(const BezierPatch& p) {
+  return p.DegreeU() == 3 && p.DegreeV() == 3 && !p.IsRational();
+}
+
+double NetSize(const BezierPatch& p) {
+  double m = 0.0;
+  for (const glm::dvec3& q : p.Points()) {
+    const glm::dvec3 d = q - p.Points()[0];
+    m = std::max({m, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+  }
+  return m;
+}
+
+double AngleBetween(const glm::dvec3& a, const glm::dvec3& b) {
+  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+// The rows of one batch against the general path's samples: nothing past `count` written;
+// Evaluate's values rounded to float bit for bit where `exact`, else within the bounds above
+// (defined the same, and bit for bit wherever the float rule handed the point back).
+struct RowsCheck {
+  int floatPoints = 0, undefined = 0;
+  double worstP = 0.0, worstN = 0.0;
+  void Check(const std::vector<float>& rows, size_t count, size_t stride,
+             const std::vector<SurfaceSample>& expected, bool exact, double size,
+             const std::string& where) {
+    constexpr float kUntouched = -12345.0f;
+    for (size_t k = count; k < stride; ++k)
+      for (int c = 0; c < kSampleRows; ++c)
+        ASSERT_EQ(rows[c * stride + k], kUntouched) << where << " column " << k;
+    for (size_t k = 0; k < count; ++k) {
+      const SurfaceSample& e = expected[k];
+      auto at = [&](int c) { return rows[c * stride + k]; };
+      float want[kSampleRows];
+      WriteSampleRows(e, want, 1);
+      bool same = true;
+      for (int c = 0; c < kSampleRows; ++c)
+        same = same && std::bit_cast<std::uint32_t>(at(c)) == std::bit_cast<std::uint32_t>(want[c]);
+      undefined += e.normalDefined ? 0 : 1;
+      if (same) continue;
+      ASSERT_FALSE(exact) << where << " point " << k << ": not Evaluate's values rounded";
+      ASSERT_TRUE(e.normalDefined && at(kSampleDefined) == 1.0f) << where << " point " << k;
+      const glm::dvec3 P(at(kSamplePx), at(kSamplePy), at(kSamplePz));
+      const glm::dvec3 N(at(kSampleNx), at(kSampleNy), at(kSampleNz));
+      const double largest = std::max({std::abs(e.P.x), std::abs(e.P.y), std::abs(e.P.z)});
+      const double dP =
+          std::max({std::abs(P.x - e.P.x), std::abs(P.y - e.P.y), std::abs(P.z - e.P.z)});
+      const double dN = AngleBetween(N, e.N);
+      const double rounding = 0x1p-23 * largest;  // the origin's and the sum's roundings
+      worstP = std::max(worstP, std::max(0.0, dP - rounding) / size);
+      worstN = std::max(worstN, dN);
+      ASSERT_LE(dP, kRowsPositionBound * size + rounding) << where << " point " << k;
+      ASSERT_LE(dN, kRowsNormalBound) << where << " point " << k;
+      ASSERT_NEAR(glm::length(N), 1.0, 1e-6) << where << " point " << k;
+      ++floatPoints;
+    }
+  }
+};
+
+// The rows entry point (PatchSet::EvaluateRows: the kernels storing P and N as float rows, the
+// general path redoing the points they hand back) on every target, at every batch size: every
+// net but a bicubic polynomial one gives Evaluate's P, N and normalDefined rounded to float bit
+// for bit, and a bicubic polynomial one within the bounds above; nothing past the n columns is
+// written. The default implementation (through Evaluate) gives Evaluate's values rounded.
+TEST(BezierKernelsTest, RowsAreEvaluateRoundedOrWithinTheFloatBoundsOnEveryTarget) {
   const BezierPatchSet set(Patches());
   const EvaluateOnly plain(set);
   const std::vector<glm::dvec2> uv = Points();
   const std::vector<std::vector<SurfaceSample>> expected = GeneralPath(set, uv);
-  auto sameRow = [](double a, double b) {
-    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-  };
-  constexpr double kUntouched = -12345.0;
-  int undefined = 0;
+  RowsCheck check;
   for (std::int64_t target : detail::BezierKernelTargets()) {
     const ForcedTarget forced(target);
     const std::string name = detail::BezierKernelTargetName(target);
     for (int p = 0; p < set.NumPatches(); ++p) {
+      const bool floatNet = IsFloatNet(set.Patch(p));
       for (size_t count : {size_t(1), size_t(5), size_t(8), size_t(17), size_t(33), uv.size()}) {
         for (const PatchSet* source :
              {static_cast<const PatchSet*>(&set), static_cast<const PatchSet*>(&plain)}) {
           const size_t stride = count + 3;
-          std::vector<double> rows(kSampleRows * stride, kUntouched);
+          std::vector<float> rows(kSampleRows * stride, -12345.0f);
           source->EvaluateRows(p, std::span(uv).subspan(0, count), rows.data(), stride);
-          for (size_t k = 0; k < stride; ++k) {
-            if (k >= count) {
-              for (int c = 0; c < kSampleRows; ++c)
-                ASSERT_EQ(rows[c * stride + k], kUntouched) << name << " column " << k;
-              continue;
-            }
-            const SurfaceSample& e = expected[p][k];
-            auto at = [&](int c) { return rows[c * stride + k]; };
-            ASSERT_TRUE(sameRow(at(kSamplePx), e.P.x) && sameRow(at(kSamplePy), e.P.y) &&
-                        sameRow(at(kSamplePz), e.P.z) && sameRow(at(kSampleNx), e.N.x) &&
-                        sameRow(at(kSampleNy), e.N.y) && sameRow(at(kSampleNz), e.N.z) &&
-                        at(kSampleDefined) == (e.normalDefined ? 1.0 : 0.0))
-                << name << " patch " << p << " batch of " << count << " point " << k
-                << (source == &set ? " (kernel rows)" : " (default rows)");
-            undefined += e.normalDefined ? 0 : 1;
-          }
+          const std::string where = name + " patch " + std::to_string(p) + " batch of " +
+                                    std::to_string(count) +
+                                    (source == &set ? " (kernel rows)" : " (default rows)");
+          check.Check(rows, count, stride, expected[p], source == &plain || !floatNet,
+                      NetSize(set.Patch(p)), where);
+          if (HasFatalFailure()) return;
         }
       }
     }
   }
-  // The cone's apex edge was among the points: the redone points' rows were checked too.
-  EXPECT_GT(undefined, 0);
+  // The cone's apex edge was among the points: the redone points' rows were checked too; and
+  // float finished most points of the bicubic polynomial nets.
+  EXPECT_GT(check.undefined, 0);
+  EXPECT_GT(check.floatPoints, 10000);
+  std::printf("float rows: largest P error %.3g of the net's size, largest N error %.3g rad\n",
+              check.worstP, check.worstN);
+}
+
+// Far from the origin, the float rows keep their bounds relative to the net's own size: the
+// teapot moved 10^4 of its sizes away, and random bicubic nets of size 10^-3 at 10^3 (the
+// kernel evaluates the net less its first control point; without that shift the derivatives
+// would lose their differences to cancellation, and N errors would reach ~1e-2 here).
+TEST(BezierKernelsTest, FloatRowsKeepTheirBoundsFarFromTheOrigin) {
+  std::string error;
+  std::vector<BezierPatch> patches;
+  const auto teapot = BuiltinModel("builtin:teapot", &error);  // kept alive: the loop reads it
+  for (const BezierPatch& p : teapot->Patches()) {
+    std::vector<glm::dvec3> pts = p.Points();
+    for (glm::dvec3& q : pts) q += glm::dvec3(3e4, -2e4, 1e4);
+    patches.emplace_back(3, 3, std::move(pts));
+  }
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<glm::dvec3> pts = RandomPatch(rng, 3, 3, false).Points();
+    for (glm::dvec3& q : pts) q = 1e-3 * q + glm::dvec3(1e3, 2e3, -1e3);
+    patches.emplace_back(3, 3, std::move(pts));
+  }
+  const BezierPatchSet set(std::move(patches));
+  const std::vector<glm::dvec2> uv = Points();
+  const std::vector<std::vector<SurfaceSample>> expected = GeneralPath(set, uv);
+  RowsCheck check;
+  for (std::int64_t target : detail::BezierKernelTargets()) {
+    const ForcedTarget forced(target);
+    for (int p = 0; p < set.NumPatches(); ++p) {
+      std::vector<float> rows(kSampleRows * uv.size());
+      set.EvaluateRows(p, uv, rows.data(), uv.size());
+      check.Check(rows, uv.size(), uv.size(), expected[p], false, NetSize(set.Patch(p)),
+                  detail::BezierKernelTargetName(target) + " patch " + std::to_string(p));
+      if (HasFatalFailure()) return;
+    }
+  }
+  EXPECT_GT(check.floatPoints, 10000);
+  std::printf("far from the origin: largest P error %.3g of the net's size, N error %.3g rad\n",
+              check.worstP, check.worstN);
 }
 
 // The positions entry point (PatchSet::EvaluatePositions, what dicing calls: the positions

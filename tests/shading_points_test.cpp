@@ -1,12 +1,13 @@
 // The phong mode's batch (render/shading_points.h): the world-space kernel against the scalar
-// rule ShadingPointOf, bit for bit (the bound is zero: the kernel repeats the rule's double
-// operations in the same order and rounds to float once, as the rule does), on every
+// rule ShadingPointOf, bit for bit (the bound is zero: the kernel repeats the rule's float
+// operations in the same order, from the same values rounded to float), on every
 // instruction set this build has a kernel for and this CPU runs, each forced in turn; and
 // LightSamples against Shade at those points, within ShadeBatch's bound.
 #include "render/shading_points.h"
 
 #include "shading/materials.h"
 #include "shading/phong_batch.h"
+#include "surfaces/bezier_kernels.h"
 #include "surfaces/bezier_patch.h"
 #include "surfaces/builtin_models.h"
 #include "tests/forced_target.h"
@@ -145,17 +146,26 @@ TEST(ShadingPointsTest, LightSamplesIsShadeAtTheScalarPoints) {
   }
 }
 
-// LightPatchSamples (evaluation as rows, read as they are) gives LightSamples' colours of the
-// same points evaluated as whole samples, bit for bit: the rows hold Evaluate's bits and the
-// world-space step and the lighting are the same code. The teapot's patches, including the
-// poles the kernels hand back, 600 points (three passes), scattered.
+// LightPatchSamples (evaluation as float rows, read as they are) against LightSamples of the same
+// points evaluated as whole samples, 600 points (three passes), scattered, with the poles the
+// kernels hand back:
+//  - the rational sphere, whose rows are Evaluate's rounded to float: bit for bit, since the
+//    world-space step rounds the samples to float first and the lighting is the same code;
+//  - the teapot, bicubic polynomial, whose rows are evaluated in float: within the colour a
+//    normal off by δ = kFloatRowsNormalBound (+1e-5 rad for P's error, 2e-6 of the net's size,
+//    seen from the light and the eye several sizes away) can move: per light, Ii·(kd·C·δ +
+//    ks·S·4n·δ) (L·N moves by δ, R = 2(L·N)N − L by up to 4δ, (R·V)^n by n times that), plus
+//    ShadeBatch's power bound and 8 float ulps.
 TEST(ShadingPointsTest, LightPatchSamplesIsLightSamplesOfEvaluate) {
   std::string error;
   const std::shared_ptr<const BezierPatchSet> teapot = BuiltinModel("builtin:teapot", &error);
   ASSERT_TRUE(teapot) << error;
+  const std::shared_ptr<const BezierPatchSet> sphere = MakeRationalSphere();
   const Material m = *FindMaterialPreset("plastic");
-  const std::vector<PreparedLight> lights = {PrepareLight(Light{
-      .type = LightType::Point, .intensity = glm::vec3(0.85f), .position = {4.0f, -6.0f, 5.0f}})};
+  const glm::vec3 intensity(0.85f);
+  const std::vector<PreparedLight> lights = {PrepareLight(
+      Light{.type = LightType::Point, .intensity = intensity, .position = {4.0f, -6.0f, 5.0f}})};
+  const double delta = detail::kFloatRowsNormalBound + 1e-5;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<glm::dvec2> uv;
@@ -165,14 +175,28 @@ TEST(ShadingPointsTest, LightPatchSamplesIsLightSamplesOfEvaluate) {
   for (size_t k = 0; k < where.size(); ++k) where[k] = std::uint32_t(where.size() - 1 - k);
   std::vector<SurfaceSample> eval(uv.size());
   for (const WorldFrame& f : Frames()) {
-    for (int patch : {0, 20, teapot->NumPatches() - 1}) {
-      teapot->Evaluate(patch, uv, eval);
-      std::vector<glm::vec3> expected(uv.size()), got(uv.size(), glm::vec3(-1.0f));
-      LightSamples(eval, f, m, lights, glm::vec3(1.0f), where.data(), expected.data());
-      LightPatchSamples(*teapot, patch, uv, f, m, lights, glm::vec3(1.0f), where.data(),
-                        got.data());
-      for (size_t k = 0; k < uv.size(); ++k)
-        ASSERT_TRUE(SameBits(got[k], expected[k])) << "patch " << patch << " point " << k;
+    for (const BezierPatchSet* set : {teapot.get(), sphere.get()}) {
+      const bool exact = set == sphere.get();
+      for (int patch : {0, 20 % set->NumPatches(), set->NumPatches() - 1}) {
+        set->Evaluate(patch, uv, eval);
+        std::vector<glm::vec3> expected(uv.size()), got(uv.size(), glm::vec3(-1.0f));
+        LightSamples(eval, f, m, lights, glm::vec3(1.0f), where.data(), expected.data());
+        LightPatchSamples(*set, patch, uv, f, m, lights, glm::vec3(1.0f), where.data(), got.data());
+        for (size_t k = 0; k < uv.size(); ++k) {
+          if (exact) {
+            ASSERT_TRUE(SameBits(got[k], expected[k]))
+                << "sphere patch " << patch << " point " << k;
+            continue;
+          }
+          for (int c = 0; c < 3; ++c) {
+            const double bound =
+                intensity[c] * (m.kd * m.color[c] + m.ks * m.specularColor[c] * 4.0 * m.n) * delta +
+                kShadeBatchPowError * intensity[c] * m.ks + 8.0 * 1.2e-7 * std::abs(expected[k][c]);
+            ASSERT_LE(std::abs(got[k][c] - expected[k][c]), bound)
+                << "teapot patch " << patch << " point " << k << " channel " << c;
+          }
+        }
+      }
     }
   }
 }

@@ -172,19 +172,23 @@ bool SameBits(const SurfaceSample& a, const SurfaceSample& b) {
 TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
   // A batch remembers the piece of the point before and tests the batch's bounding box
   // against one piece (subdivision_pieces.cpp: PieceFinder); the answers must be FindPatch's
-  // for every point, so a batch gives what each of its points gives alone, bit for bit. The
-  // rows (EvaluateRows, what per-sample lighting reads) carry Evaluate's P, N and
-  // normalDefined exactly, and the positions (EvaluatePositions, what dicing reads) its P
-  // (compared by value: a zero's sign may differ, surfaces/bezier_kernels.h). Whole batches,
-  // the box's points alone, and single points.
+  // for every point, so a batch gives what each of its points gives alone, bit for bit. So do
+  // the rows (EvaluateRows, what per-sample lighting reads: float, the Bézier pieces evaluated
+  // in float within the bounds of surfaces/bezier_kernels.h, checked there; here they stay
+  // within 1e-4 rad and 1e-5 of the shape's size of Evaluate's N and P), and the positions
+  // (EvaluatePositions, what dicing reads) carry Evaluate's P (compared by value: a zero's
+  // sign may differ, surfaces/bezier_kernels.h). Whole batches, the box's points alone, and
+  // single points.
   const std::vector<glm::dvec2> uv = BatchPoints();
   constexpr std::size_t kBox = 12;  // the last 5·12 points are the boxes
   for (const std::string& name : kCatmarkShapes) {
     auto fast = Build(LoadCage(name), true);
     ASSERT_TRUE(fast) << name;
     std::vector<SurfaceSample> batch(uv.size()), one(1);
-    std::vector<double> rows(kSampleRows * uv.size());
+    std::vector<float> rows(kSampleRows * uv.size());
     std::vector<glm::dvec3> positions(uv.size());
+    const Bounds3 bounds = fast->Bounds();
+    const double size = glm::length(bounds.Diagonal());
     for (int patch = 0; patch < fast->NumPatches(); ++patch) {
       fast->Evaluate(patch, uv, batch);
       fast->EvaluateRows(patch, uv, rows.data(), uv.size());
@@ -194,10 +198,18 @@ TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
         const std::string where =
             name + " patch " + std::to_string(patch) + " point " + std::to_string(k);
         ASSERT_TRUE(SameBits(batch[k], one[0])) << where;
-        double alone[kSampleRows];
-        WriteSampleRows(one[0], alone, 1);
+        float alone[kSampleRows];
+        fast->EvaluateRows(patch, std::span(uv).subspan(k, 1), alone, 1);
         for (int c = 0; c < kSampleRows; ++c)
           ASSERT_EQ(rows[c * uv.size() + k], alone[c]) << where << " row " << c;
+        ASSERT_EQ(alone[kSampleDefined], one[0].normalDefined ? 1.0f : 0.0f) << where;
+        const glm::dvec3 P(alone[kSamplePx], alone[kSamplePy], alone[kSamplePz]);
+        const glm::dvec3 N(alone[kSampleNx], alone[kSampleNy], alone[kSampleNz]);
+        ASSERT_LE(glm::length(P - one[0].P), 1e-5 * size) << where;
+        if (one[0].normalDefined) {
+          ASSERT_LE(std::atan2(glm::length(glm::cross(N, one[0].N)), glm::dot(N, one[0].N)), 1e-4)
+              << where;
+        }
         ASSERT_TRUE(positions[k] == one[0].P) << where << " position";
       }
       for (std::size_t first = uv.size() - 5 * kBox; first < uv.size(); first += kBox) {
