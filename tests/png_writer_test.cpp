@@ -279,5 +279,19 @@ TEST(PngWriterTest, ErrorsAreOneLineAndLeaveNoFile) {
   EXPECT_FALSE(fs::exists(dir / "b.png"));
 }
 
+// A write that fails part way (a full device) stops the strip pipeline and reports it in one
+// line, on one thread and on several: the writer stage records the failure, the source stops
+// handing out strips, and nothing after the failed strip is written.
+TEST(PngWriterTest, AFailedWriteStopsThePipeline) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const Image img = TestImage(512, 700, 3);  // noise: far more than stdio's buffer
+  for (int threads : {1, 2, 4}) {
+    std::string error;
+    EXPECT_FALSE(WritePng("/dev/full", img, {}, 8, 4, threads, &error)) << threads;
+    EXPECT_NE(error.find("cannot write"), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
+}
+
 }  // namespace
 }  // namespace patchlight

@@ -19,7 +19,8 @@
 // combined from the strips' (adler32_combine). Strip boundaries are fixed, so the file is the
 // same byte for byte whatever the number of threads. Each row gets the filter (None, Sub, Up,
 // Average or Paeth) with the smallest sum of |signed residual bytes|, libpng's heuristic. Strips
-// are processed in batches of a few per thread, so writing holds only a few strips' buffers.
+// flow through a pipeline, encoded in parallel and written in order as they come, a few per
+// thread in flight, so writing holds only a few strips' buffers.
 //
 // Error contract: false plus a one-line message (without the path; WriteImage prefixes it).
 // The file at `path` is written directly; WriteImage writes to a temporary and renames.
