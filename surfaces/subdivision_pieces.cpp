@@ -1,5 +1,6 @@
 #include "surfaces/subdivision_pieces.h"
 
+#include "surfaces/bezier_kernels.h"
 #include "surfaces/normal.h"
 
 #include <opensubdiv/far/patchDescriptor.h>
@@ -17,7 +18,9 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 namespace patchlight {
@@ -78,18 +81,28 @@ void ExtrapolatePhantomPoints(std::array<glm::dvec3, 16>& g, int boundary) {
     for (int i = 0; i < 4; ++i) at(i, 3) = 2.0 * at(i, 2) - at(i, 1);
 }
 
-std::vector<glm::dvec3> BSplinePieceAsBezier(std::array<glm::dvec3, 16> g, int boundary) {
+void BSplinePieceAsBezier(std::array<glm::dvec3, 16> g, int boundary, glm::dvec3* bez) {
   ExtrapolatePhantomPoints(g, boundary);
   auto at = [&](int i, int j) -> glm::dvec3& { return g[4 * i + j]; };
   static constexpr double m[4][4] = {{1 / 6.0, 4 / 6.0, 1 / 6.0, 0},
                                      {0, 4 / 6.0, 2 / 6.0, 0},
                                      {0, 2 / 6.0, 4 / 6.0, 0},
                                      {0, 1 / 6.0, 4 / 6.0, 1 / 6.0}};
-  std::vector<glm::dvec3> bez(16, glm::dvec3(0.0));
+  // Along u within each row (h = G·Mᵀ), then along v (bez = M·h): 128 products, not 256.
+  glm::dvec3 h[16];
+  for (int a = 0; a < 4; ++a)
+    for (int j = 0; j < 4; ++j)
+      h[4 * a + j] =
+          m[j][0] * at(a, 0) + m[j][1] * at(a, 1) + m[j][2] * at(a, 2) + m[j][3] * at(a, 3);
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) bez[4 * i + j] += m[i][a] * m[j][b] * at(a, b);
+      bez[4 * i + j] =
+          m[i][0] * h[j] + m[i][1] * h[4 + j] + m[i][2] * h[8 + j] + m[i][3] * h[12 + j];
+}
+
+std::vector<glm::dvec3> BSplinePieceAsBezier(const std::array<glm::dvec3, 16>& g, int boundary) {
+  std::vector<glm::dvec3> bez(16);
+  BSplinePieceAsBezier(g, boundary, bez.data());
   return bez;
 }
 
@@ -440,9 +453,10 @@ class SubdivisionPieces::PieceFinder {
   glm::dvec2 lo_{0.0}, hi_{0.0};
 };
 
-template <class Single, class Run>
+template <class Single, class Run, class DeepRun>
 void SubdivisionPieces::VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin,
-                                    double scale, const Single& single, const Run& run) const {
+                                    double scale, const Single& single, const Run& run,
+                                    const DeepRun& deepRun) const {
   assert(Covers(face));
   const Part& part = parts_[facePart_[face]];
   PieceFinder finder(part, facePtex_[face]);
@@ -481,6 +495,12 @@ void SubdivisionPieces::VisitPieces(int face, std::span<const glm::dvec2> st, gl
     const Piece& piece = part.pieces[h->patchIndex];
     if (piece.bezier >= 0) {
       bezierRun(*h, k0, k1);
+    } else if constexpr (!std::is_same_v<DeepRun, std::nullptr_t>) {
+      if (piece.bspline)
+        deepRun(part, *h, piece, std::span(faceUv).subspan(k0, k1 - k0), k0);
+      else
+        for (std::size_t k = k0; k < k1; ++k)
+          single(k, part, *h, piece, faceUv[k], ClampUnit(st[k]));
     } else {
       for (std::size_t k = k0; k < k1; ++k) single(k, part, *h, piece, faceUv[k], ClampUnit(st[k]));
     }
@@ -520,7 +540,41 @@ void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, g
   // P, N and normalDefined do not depend on the scale of the derivatives.
   const auto run = [&](const BezierPatch& bezier, std::span<const glm::dvec2> uv, std::size_t k0,
                        double) { bezier.EvaluateRows(uv, rows + k0, stride); };
-  VisitPieces(face, st, origin, scale, single, run);
+  // A run of points in a deep piece: its Bézier net, made for the run on the stack, through the
+  // shading rows' kernels (surfaces/bezier_kernels.h); the points they hand back, one by one
+  // through the piece's own basis and its limit-normal rule. The degeneracy rule's length
+  // scale is the face's, in the piece's parameters (d/dst = d1·d/ds).
+  const auto deepRun = [&](const Part& part, const Far::PatchTable::PatchHandle& h,
+                           const Piece& piece, std::span<const glm::dvec2> faceUv, std::size_t k0) {
+    const Far::ConstIndexArray cvs = part.table->GetPatchVertices(h);
+    std::array<glm::dvec3, 16> g;
+    for (int k = 0; k < 16; ++k)
+      g[k] = cvs[k] >= 0 ? part.deepPoints[part.deepIndex[cvs[k]]] : glm::dvec3(0.0);
+    glm::dvec3 bez[16];
+    BSplinePieceAsBezier(g, piece.boundary, bez);
+    glm::dvec4 hom[16];
+    for (int k = 0; k < 16; ++k) hom[k] = glm::dvec4(bez[k], 1.0);
+    const Far::PatchParam param = part.table->GetPatchParam(h);
+    const double d1 = scale / param.GetParamFraction();
+    const detail::BezierNetView net{.hom = hom, .lengthScales = glm::dvec2(lengthScale / d1)};
+    constexpr std::size_t kChunk = detail::kBezierKernelMaxBatch;
+    glm::dvec2 pieceUv[kChunk];
+    std::uint32_t redo[kChunk];
+    for (std::size_t first = 0; first < faceUv.size(); first += kChunk) {
+      const std::size_t n = std::min(kChunk, faceUv.size() - first);
+      for (std::size_t k = 0; k < n; ++k) {
+        pieceUv[k] = faceUv[first + k];
+        param.Normalize(pieceUv[k].x, pieceUv[k].y);
+      }
+      const std::size_t left =
+          detail::EvaluateBezierShadingRows(net, pieceUv, n, rows + k0 + first, stride, redo);
+      for (std::size_t r = 0; r < left; ++r) {
+        const std::size_t k = k0 + first + redo[r];
+        single(k, part, h, piece, faceUv[first + redo[r]], ClampUnit(st[k]));
+      }
+    }
+  };
+  VisitPieces(face, st, origin, scale, single, run, deepRun);
 }
 
 void SubdivisionPieces::EvaluatePositions(int face, std::span<const glm::dvec2> st,

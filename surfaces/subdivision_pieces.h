@@ -15,7 +15,9 @@
 //    rows and columns extrapolated linearly, as Far's boundary weights do, then the uniform
 //    B-spline → Bézier basis change) and evaluated by BezierPatch's vector kernels; deeper
 //    ones (the thin strips along semi-sharp creases: many pieces, little area) are evaluated
-//    point by point from their 16 B-spline points, to keep memory down. Gregory pieces are
+//    point by point from their 16 B-spline points, to keep memory down; for the shading's
+//    rows, a run of points in one of them gets its Bézier net made on the stack and goes
+//    through the vector kernels too. Gregory pieces are
 //    evaluated by Far's own basis (PatchTable::EvaluateBasis), the one Bfr uses.
 //  - A point is found in its piece by Far's PatchMap (a quadtree per face); the points of one
 //    Evaluate call that fall in Bézier pieces are grouped by piece, one kernel batch each.
@@ -101,7 +103,9 @@ class SubdivisionPieces {
 
   /// P, N and normalDefined as float rows, the layout of PatchSet::EvaluateRows: the Bézier
   /// pieces straight from the float kernel (within the bounds of surfaces/bezier_kernels.h),
-  /// the others Evaluate's values rounded.
+  /// and so the deep regular pieces, whose Bézier nets are made for each run of points (the
+  /// points the kernels hand back through their own basis); Gregory pieces are Evaluate's
+  /// values rounded.
   void EvaluateRows(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
                     double lengthScale, float* rows, std::size_t stride) const;
 
@@ -138,10 +142,12 @@ class SubdivisionPieces {
   class PieceFinder;
   // Finds the piece of each point (clamped as Evaluate says): single(k, part, handle, piece,
   // uv, st) for a point k in a Gregory or deep piece, run(bezier, pieceUv, k0, d1) for points
-  // [k0, k0 + pieceUv.size()) in one Bézier piece, at its own (s,t), with d/dst = d1·d/ds.
-  template <class Single, class Run>
+  // [k0, k0 + pieceUv.size()) in one Bézier piece, at its own (s,t), with d/dst = d1·d/ds; and,
+  // when deepRun is given, deepRun(part, handle, piece, faceUv, k0) for the points [k0, k0 +
+  // faceUv.size()) of one deep piece at the face's (u,v), instead of single for each.
+  template <class Single, class Run, class DeepRun = std::nullptr_t>
   void VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
-                   const Single& single, const Run& run) const;
+                   const Single& single, const Run& run, const DeepRun& deepRun = nullptr) const;
   void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
