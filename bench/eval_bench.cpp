@@ -83,6 +83,27 @@ std::vector<BezierPatch> RandomPatches(int degree, bool rational) {
   return patches;
 }
 
+// Forces `target` on the Bézier kernels (as the tests force it); false, with the benchmark
+// skipped and nothing forced, where this CPU cannot select it.
+bool ForceKernelTarget(benchmark::State& state, std::int64_t target) {
+  ForceVectorTargetsForTest(target);
+  if (detail::BezierKernelActiveTarget() == target) return true;
+  state.SkipWithError("target not selectable");
+  ForceVectorTargetsForTest(0);
+  return false;
+}
+
+// evaluate(patch) once per iteration, cycling through the patches.
+template <class Evaluate>
+void CyclePatches(benchmark::State& state, const std::vector<BezierPatch>& patches,
+                  Evaluate&& evaluate) {
+  size_t patch = 0;
+  for (auto _ : state) {
+    evaluate(patches[patch]);
+    patch = (patch + 1) % patches.size();
+  }
+}
+
 // One kernel kind on one instruction set (forced as the tests force it), batches of
 // `range(0)` points: points/s per core (items_per_second) and flop/s by FlopsPerPoint, to set
 // beside BM_PeakFma*Double of the same run.
@@ -101,18 +122,11 @@ void BM_BezierKernel(benchmark::State& state, std::int64_t target, std::string k
   const int batch = int(state.range(0));
   std::vector<glm::dvec2> uv = RandomUV(batch);
   std::vector<SurfaceSample> out(batch);
-  ForceVectorTargetsForTest(target);
-  if (detail::BezierKernelActiveTarget() != target) {
-    state.SkipWithError("target not selectable");
-    ForceVectorTargetsForTest(0);
-    return;
-  }
-  size_t patch = 0;
-  for (auto _ : state) {
-    patches[patch].Evaluate(uv, out);
+  if (!ForceKernelTarget(state, target)) return;
+  CyclePatches(state, patches, [&](const BezierPatch& p) {
+    p.Evaluate(uv, out);
     benchmark::DoNotOptimize(out.data());
-    patch = (patch + 1) % patches.size();
-  }
+  });
   ForceVectorTargetsForTest(0);
   const BezierPatch& p = patches[0];
   const double points = double(state.iterations()) * batch;
@@ -146,18 +160,11 @@ void BM_BezierShadingRows(benchmark::State& state, std::int64_t target) {
   constexpr int kBatch = 256;
   const std::vector<glm::dvec2> uv = RandomUV(kBatch);
   std::vector<float> rows(kSampleRows * kBatch);
-  ForceVectorTargetsForTest(target);
-  if (detail::BezierKernelActiveTarget() != target) {
-    state.SkipWithError("target not selectable");
-    ForceVectorTargetsForTest(0);
-    return;
-  }
-  size_t patch = 0;
-  for (auto _ : state) {
-    patches[patch].EvaluateRows(uv, rows.data(), kBatch);
+  if (!ForceKernelTarget(state, target)) return;
+  CyclePatches(state, patches, [&](const BezierPatch& p) {
+    p.EvaluateRows(uv, rows.data(), kBatch);
     benchmark::DoNotOptimize(rows.data());
-    patch = (patch + 1) % patches.size();
-  }
+  });
   ForceVectorTargetsForTest(0);
   state.SetItemsProcessed(state.iterations() * kBatch);
 }
