@@ -282,6 +282,18 @@ struct Results {
   M regular;
 };
 
+// `ok` without the lanes on a cone apex's edge (net.apex, QuadEdge order: v = 0, u = 1, v = 1,
+// u = 0), in double or float lanes.
+template <class DT, class VT = hn::Vec<DT>, class MT = hn::Mask<DT>>
+HWY_INLINE MT OffApexEdges(DT d, const BezierNetView& net, VT u, VT v, MT ok) {
+  const VT zero = hn::Zero(d), one = hn::Set(d, 1);
+  if (net.apex[0]) ok = hn::AndNot(hn::Eq(v, zero), ok);
+  if (net.apex[1]) ok = hn::AndNot(hn::Eq(u, one), ok);
+  if (net.apex[2]) ok = hn::AndNot(hn::Eq(v, one), ok);
+  if (net.apex[3]) ok = hn::AndNot(hn::Eq(u, zero), ok);
+  return ok;
+}
+
 HWY_INLINE void Normal(D d, const BezierNetView& net, V u, V v, Results& out) {
   const V sux = out.r[3], suy = out.r[4], suz = out.r[5];
   const V svx = out.r[6], svy = out.r[7], svz = out.r[8];
@@ -297,11 +309,8 @@ HWY_INLINE void Normal(D d, const BezierNetView& net, V u, V v, Results& out) {
   ok = hn::And(ok, hn::Lt(hn::Mul(hn::Mul(hn::Set(d, kTol2), lu2), lv2), c2));
   ok = hn::And(ok, hn::And(hn::IsFinite(sux), hn::And(hn::IsFinite(suy), hn::IsFinite(suz))));
   ok = hn::And(ok, hn::And(hn::IsFinite(svx), hn::And(hn::IsFinite(svy), hn::IsFinite(svz))));
-  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-  if (net.apex[0]) ok = hn::AndNot(hn::Eq(v, zero), ok);
-  if (net.apex[1]) ok = hn::AndNot(hn::Eq(u, one), ok);
-  if (net.apex[2]) ok = hn::AndNot(hn::Eq(v, one), ok);
-  if (net.apex[3]) ok = hn::AndNot(hn::Eq(u, zero), ok);
+  ok = OffApexEdges(d, net, u, v, ok);
+  const V one = hn::Set(d, 1.0);
   // glm::normalize: c · (1 / sqrt(c·c)).
   const V inv = hn::Div(one, hn::Sqrt(c2));
   out.r[9] = hn::Mul(cx, inv);
@@ -724,11 +733,8 @@ HWY_INLINE MF FloatNormal(DF d, const BezierNetView& net, float length2, VF u, V
   MF ok = hn::And(hn::Lt(floor, lu2), hn::Lt(floor, lv2));
   ok = hn::And(ok, hn::Lt(hn::Mul(hn::Mul(hn::Set(d, kTol2), lu2), lv2), c2));
   ok = hn::And(ok, hn::IsFinite(c2));
-  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f);
-  if (net.apex[0]) ok = hn::AndNot(hn::Eq(v, zero), ok);
-  if (net.apex[1]) ok = hn::AndNot(hn::Eq(u, one), ok);
-  if (net.apex[2]) ok = hn::AndNot(hn::Eq(v, one), ok);
-  if (net.apex[3]) ok = hn::AndNot(hn::Eq(u, zero), ok);
+  ok = OffApexEdges(d, net, u, v, ok);
+  const VF one = hn::Set(d, 1.0f);
   const VF inv = hn::Div(one, hn::Sqrt(c2));
   n[0] = hn::Mul(cx, inv), n[1] = hn::Mul(cy, inv), n[2] = hn::Mul(cz, inv);
   return ok;
