@@ -63,14 +63,18 @@ std::size_t EvaluateBezierRegular(const BezierNetView& net, const glm::dvec2* uv
 inline constexpr float kFloatRowsTolerance = 1.0f / 64.0f;
 
 /// The float rows' P lies within kFloatRowsPositionBound·M of the double path's, plus two float
-/// roundings of |P| (the origin's and its addition): the float sums' error is a few dozen
-/// roundings of terms no larger than M, and the shift to the first control point is done in
-/// double.
+/// roundings of |P| (the origin's and its addition). A priori: P is a sum of 16 terms whose
+/// weights sum to 1, each coordinate at most M, so ~20 roundings of M, 1.2e-6·M, at worst; the
+/// shift to the first control point is done in double.
 inline constexpr double kFloatRowsPositionBound = 2e-6;
-/// The float rows' N lies within this angle (rad) of the double path's: |Su| and |Sv| above
-/// kFloatRowsTolerance·M carry a relative error of a few dozen float roundings of M over |Su|,
-/// and a derivatives' angle's sine above kFloatRowsTolerance amplifies it at most by its
-/// inverse in the cross product's direction.
+/// The float rows' N lies within this angle (rad) of the double path's on every net and point
+/// the tests try (tests/bezier_kernels_test.cpp: the teapot's poles and collapsed edges, random
+/// nets with collapsed edges, nets far from the origin, every target), where the largest error
+/// measured is 5.0e-6 rad: the bound is 8 times that. It is not a worst case. A priori, Su's
+/// error is up to ~20 roundings of its terms, whose weights' magnitudes sum to at most 6: 7e-6·M.
+/// At the rule's limits (|Su|, |Sv| = M/64, sine 1/64) every rounding aligned the same way
+/// would turn N by ~3e-2 rad. Roundings of independent terms do not align (their sum grows like
+/// the square root of their number), which is why the measured errors sit far below that.
 inline constexpr double kFloatRowsNormalBound = 4e-5;
 
 /// What per-sample shading reads, P, N and normalDefined as float rows in the SampleRow layout
