@@ -194,8 +194,8 @@ double AngleBetween(const glm::dvec3& a, const glm::dvec3& b) {
 }
 
 // The rows of one batch against the general path's samples: nothing past `count` written;
-// Evaluate's values rounded to float bit for bit where `exact`, else within the bounds above
-// (defined the same, and bit for bit wherever the float rule handed the point back).
+// Evaluate's values rounded to float bit for bit where `exact`; elsewhere either those bits (a
+// point the float rule handed back) or, normal defined, within the bounds above.
 struct RowsCheck {
   int floatPoints = 0, undefined = 0;
   double worstP = 0.0, worstN = 0.0;
@@ -276,9 +276,10 @@ TEST(BezierKernelsTest, RowsAreEvaluateRoundedOrWithinTheFloatBoundsOnEveryTarge
 }
 
 // Far from the origin, the float rows keep their bounds relative to the net's own size: the
-// teapot moved 10^4 of its sizes away, and random bicubic nets of size 10^-3 at 10^3 (the
-// kernel evaluates the net less its first control point; without that shift the derivatives
-// would lose their differences to cancellation, and N errors would reach ~1e-2 here).
+// teapot moved 10^4 of its sizes away, and random bicubic nets of size 10^-3 at 10^3. The kernel
+// evaluates the net less its first control point; with the shift taken out, M becomes the
+// distance from the origin and the rule leaves every point to the double kernel, which the
+// count of float points below catches.
 TEST(BezierKernelsTest, FloatRowsKeepTheirBoundsFarFromTheOrigin) {
   std::string error;
   std::vector<BezierPatch> patches;

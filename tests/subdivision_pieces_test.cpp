@@ -4,11 +4,13 @@
 // take the path, agreement of everything Evaluate returns (extraordinary corners, boundaries,
 // creases and piece edges included), and the car's image.
 #include "render/renderer.h"
+#include "surfaces/bezier_kernels.h"
 #include "surfaces/subdivision_surface.h"
 #include "tests/subdiv_test_data.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -173,9 +175,10 @@ TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
   // A batch remembers the piece of the point before and tests the batch's bounding box
   // against one piece (subdivision_pieces.cpp: PieceFinder); the answers must be FindPatch's
   // for every point, so a batch gives what each of its points gives alone, bit for bit. So do
-  // the rows (EvaluateRows, what per-sample lighting reads: float, the Bézier pieces evaluated
-  // in float within the bounds of surfaces/bezier_kernels.h, checked there; here they stay
-  // within 1e-4 rad and 1e-5 of the shape's size of Evaluate's N and P), and the positions
+  // the rows (EvaluateRows, what per-sample lighting reads: float, the Bézier and deep pieces
+  // evaluated in float within the bounds of surfaces/bezier_kernels.h; here N within
+  // kFloatRowsNormalBound of Evaluate's and P within kFloatRowsPositionBound of the shape's
+  // size, which is at least a piece's net's, plus two roundings of |P|), and the positions
   // (EvaluatePositions, what dicing reads) carry Evaluate's P (compared by value: a zero's
   // sign may differ, surfaces/bezier_kernels.h). Whole batches, the box's points alone, and
   // single points.
@@ -205,9 +208,13 @@ TEST(SubdivisionPiecesTest, BatchesAndRowsAreEvaluateOfEachPointBitForBit) {
         ASSERT_EQ(alone[kSampleDefined], one[0].normalDefined ? 1.0f : 0.0f) << where;
         const glm::dvec3 P(alone[kSamplePx], alone[kSamplePy], alone[kSamplePz]);
         const glm::dvec3 N(alone[kSampleNx], alone[kSampleNy], alone[kSampleNz]);
-        ASSERT_LE(glm::length(P - one[0].P), 1e-5 * size) << where;
+        const glm::dvec3 d = glm::abs(P - one[0].P), e = glm::abs(one[0].P);
+        ASSERT_LE(std::max({d.x, d.y, d.z}),
+                  detail::kFloatRowsPositionBound * size + 0x1p-23 * std::max({e.x, e.y, e.z}))
+            << where;
         if (one[0].normalDefined) {
-          ASSERT_LE(std::atan2(glm::length(glm::cross(N, one[0].N)), glm::dot(N, one[0].N)), 1e-4)
+          ASSERT_LE(std::atan2(glm::length(glm::cross(N, one[0].N)), glm::dot(N, one[0].N)),
+                    detail::kFloatRowsNormalBound)
               << where;
         }
         ASSERT_TRUE(positions[k] == one[0].P) << where << " position";
