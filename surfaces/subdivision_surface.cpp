@@ -446,57 +446,58 @@ PatchDomain SubdivisionSurface::Domain(int patch) const {
   return impl_->domain;
 }
 
+// Where a patch is evaluated: its face's Bézier patch (a regular face: [0] whole, [1 + k]
+// quadrant k), Far's pieces of its face (quadrant k is (u,v) = its corner + ½(s,t)), or Bfr.
+template <class Bezier, class Pieces, class Bfr>
+void SubdivisionSurface::Route(int patch, const Bezier& bezier, const Pieces& pieces,
+                               const Bfr& bfr) const {
+  assert(patch >= 0 && patch < NumPatches());
+  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
+  const FaceRecord& rec = impl_->faces[pf.face];
+  if (!rec.bezier.empty()) {
+    bezier(rec.bezier[rec.quadrants ? 1 + pf.subFace : 0]);
+  } else if (rec.pieces) {
+    const PatchPlace place = PlaceInFace(rec, pf);
+    pieces(*impl_->pieces, pf.face, place.origin, place.scale, rec.lengthScale);
+  } else {
+    bfr(rec, pf.subFace);
+  }
+}
+
 void SubdivisionSurface::Evaluate(int patch, std::span<const glm::dvec2> uv,
                                   std::span<SurfaceSample> out,
                                   std::span<SecondDerivatives> second) const {
-  assert(patch >= 0 && patch < NumPatches());
   assert(out.size() == uv.size() && (second.empty() || second.size() == uv.size()));
-  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
-  const FaceRecord& rec = impl_->faces[pf.face];
-  if (!rec.bezier.empty()) {  // a regular face: [0] whole, [1 + k] quadrant k
-    rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].Evaluate(uv, out, second);
-    return;
-  }
-  if (rec.pieces) {  // Far's pieces; quadrant k is (u,v) = its corner + ½(s,t)
-    const PatchPlace place = PlaceInFace(rec, pf);
-    impl_->pieces->Evaluate(pf.face, uv, place.origin, place.scale, rec.lengthScale, out, second);
-    return;
-  }
-  for (std::size_t k = 0; k < uv.size(); ++k) {
-    impl_->EvaluatePoint(rec, pf.subFace, ClampToDomain(uv[k], impl_->domain), out[k],
-                         second.empty() ? nullptr : &second[k]);
-  }
+  Route(
+      patch, [&](const BezierPatch& b) { b.Evaluate(uv, out, second); },
+      [&](const SubdivisionPieces& p, int face, glm::dvec2 origin, double scale, double length) {
+        p.Evaluate(face, uv, origin, scale, length, out, second);
+      },
+      [&](const FaceRecord& rec, int subFace) {
+        for (std::size_t k = 0; k < uv.size(); ++k)
+          impl_->EvaluatePoint(rec, subFace, ClampToDomain(uv[k], impl_->domain), out[k],
+                               second.empty() ? nullptr : &second[k]);
+      });
 }
 
 void SubdivisionSurface::EvaluateRows(int patch, std::span<const glm::dvec2> uv, float* rows,
                                       std::size_t stride) const {
-  assert(patch >= 0 && patch < NumPatches());
-  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
-  const FaceRecord& rec = impl_->faces[pf.face];
-  if (!rec.bezier.empty()) {
-    rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].EvaluateRows(uv, rows, stride);
-  } else if (rec.pieces) {
-    const PatchPlace place = PlaceInFace(rec, pf);
-    impl_->pieces->EvaluateRows(pf.face, uv, place.origin, place.scale, rec.lengthScale, rows,
-                                stride);
-  } else {
-    PatchSet::EvaluateRows(patch, uv, rows, stride);
-  }
+  Route(
+      patch, [&](const BezierPatch& b) { b.EvaluateRows(uv, rows, stride); },
+      [&](const SubdivisionPieces& p, int face, glm::dvec2 origin, double scale, double length) {
+        p.EvaluateRows(face, uv, origin, scale, length, rows, stride);
+      },
+      [&](const FaceRecord&, int) { PatchSet::EvaluateRows(patch, uv, rows, stride); });
 }
 
 void SubdivisionSurface::EvaluatePositions(int patch, std::span<const glm::dvec2> uv,
                                            std::span<glm::dvec3> out) const {
-  assert(patch >= 0 && patch < NumPatches());
-  const SubdivisionPatchFace pf = impl_->patchFaces[patch];
-  const FaceRecord& rec = impl_->faces[pf.face];
-  if (!rec.bezier.empty()) {
-    rec.bezier[rec.quadrants ? 1 + pf.subFace : 0].EvaluatePositions(uv, out);
-  } else if (rec.pieces) {
-    const PatchPlace place = PlaceInFace(rec, pf);
-    impl_->pieces->EvaluatePositions(pf.face, uv, place.origin, place.scale, rec.lengthScale, out);
-  } else {
-    PatchSet::EvaluatePositions(patch, uv, out);
-  }
+  Route(
+      patch, [&](const BezierPatch& b) { b.EvaluatePositions(uv, out); },
+      [&](const SubdivisionPieces& p, int face, glm::dvec2 origin, double scale, double length) {
+        p.EvaluatePositions(face, uv, origin, scale, length, out);
+      },
+      [&](const FaceRecord&, int) { PatchSet::EvaluatePositions(patch, uv, out); });
 }
 
 Bounds3 SubdivisionSurface::PatchBounds(int patch) const {

@@ -181,6 +181,10 @@ class SubdivisionSurface final : public PatchSet {
  private:
   struct Impl;
   explicit SubdivisionSurface(std::unique_ptr<Impl> impl);
+  // Evaluate, EvaluateRows and EvaluatePositions: the patch's face to its Bézier patch, its Far
+  // pieces or Bfr, each call given what it needs (subdivision_surface.cpp).
+  template <class Bezier, class Pieces, class Bfr>
+  void Route(int patch, const Bezier& bezier, const Pieces& pieces, const Bfr& bfr) const;
   std::unique_ptr<Impl> impl_;
 };
 
