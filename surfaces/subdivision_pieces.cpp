@@ -493,16 +493,18 @@ void SubdivisionPieces::VisitPieces(int face, std::span<const glm::dvec2> st, gl
     std::size_t k1 = k0 + 1;
     while (k1 < n && finder.Holds(faceUv[k1])) ++k1;
     const Piece& piece = part.pieces[h->patchIndex];
+    const auto singles = [&] {
+      for (std::size_t k = k0; k < k1; ++k) single(k, part, *h, piece, faceUv[k], ClampUnit(st[k]));
+    };
     if (piece.bezier >= 0) {
       bezierRun(*h, k0, k1);
     } else if constexpr (!std::is_same_v<DeepRun, std::nullptr_t>) {
       if (piece.bspline)
         deepRun(part, *h, piece, std::span(faceUv).subspan(k0, k1 - k0), k0);
       else
-        for (std::size_t k = k0; k < k1; ++k)
-          single(k, part, *h, piece, faceUv[k], ClampUnit(st[k]));
+        singles();
     } else {
-      for (std::size_t k = k0; k < k1; ++k) single(k, part, *h, piece, faceUv[k], ClampUnit(st[k]));
+      singles();
     }
     k0 = k1;
   }
