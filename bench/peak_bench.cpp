@@ -68,8 +68,11 @@ void RunPeak(benchmark::State& state, bool supported, int lanes, Kernel kernel) 
     state.SkipWithError("this CPU lacks the instruction set");
     return;
   }
+  // The step count is read through a volatile: GCC finds the kernels pure, and with a constant
+  // argument it called one once for the whole loop (4.3 Pflop/s reported).
+  volatile long steps = kStepsPerIteration;
   for (auto _ : state) {
-    double sum = kernel(kStepsPerIteration);
+    double sum = kernel(steps);
     benchmark::DoNotOptimize(sum);
   }
   const double flops = 2.0 * lanes * kChains * double(kStepsPerIteration);
