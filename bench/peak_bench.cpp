@@ -7,6 +7,10 @@
 #include <benchmark/benchmark.h>
 #include <immintrin.h>
 
+#include <chrono>
+#include <thread>
+#include <vector>
+
 namespace {
 
 // 12 independent chains: more than FMA latency (4 cycles on Zen 4/5, Intel) times two pipes, so
@@ -69,7 +73,9 @@ void RunPeak(benchmark::State& state, bool supported, int lanes, Kernel kernel) 
     return;
   }
   // The step count is read through a volatile: GCC finds the kernels pure, and with a constant
-  // argument it called one once for the whole loop (4.3 Pflop/s reported).
+  // argument it called one once for the whole loop (4.3 Pflop/s reported). (Not through
+  // DoNotOptimize(long&): in BM_SplitFma, with GCC 12, that handed the kernel an address as its
+  // count.)
   volatile long steps = kStepsPerIteration;
   for (auto _ : state) {
     double sum = kernel(steps);
@@ -96,5 +102,44 @@ BENCHMARK(BM_PeakFmaAvx512Float);
 BENCHMARK(BM_PeakFmaAvx512Double);
 BENCHMARK(BM_PeakFmaAvx2Float);
 BENCHMARK(BM_PeakFmaAvx2Double);
+
+// What a second core is worth on this machine: a fixed amount of the float loop above (AVX-512
+// where the CPU has it, else AVX2) split evenly over range(0) threads, timed by the wall clock
+// from the threads' start to the end of the slowest share, thread start-up included as a
+// render's tile pass has it. Nothing is shared, nothing is loaded from memory: with two threads
+// the flop/s ratio of threads:2 to threads:1 is the most any perfectly split compute job can
+// gain here, the ceiling to hold issue 16's two-core target against. In a virtual machine it
+// moves with what the host runs beside it; compare the two in one run with
+// --benchmark_enable_random_interleaving=true --benchmark_repetitions=21.
+constexpr long kSplitSteps = 1L << 22;  // 1.6 Gflop with AVX-512: ~8 ms at 205 Gflop/s
+
+void BM_SplitFma(benchmark::State& state) {
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (!avx512 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) {
+    state.SkipWithError("this CPU lacks AVX2 and FMA");
+    return;
+  }
+  const int threads = int(state.range(0));
+  const long share = kSplitSteps / threads;
+  auto kernel = [avx512](long steps) { return avx512 ? Avx512Float(steps) : Avx2Float(steps); };
+  std::vector<double> sums(static_cast<size_t>(threads));
+  volatile long opaque = share;  // as in RunPeak
+  for (auto _ : state) {
+    const long steps = opaque;
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t)
+      pool.emplace_back([&, t] { sums[size_t(t)] = kernel(steps); });
+    sums[0] = kernel(steps);
+    for (std::thread& th : pool) th.join();
+    state.SetIterationTime(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    benchmark::DoNotOptimize(sums.data());
+  }
+  const double flops = 2.0 * (avx512 ? 16 : 8) * kChains * double(share) * threads;
+  state.counters["flop/s"] =
+      benchmark::Counter(flops * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SplitFma)->ArgName("threads")->Arg(1)->Arg(2)->UseManualTime();
 
 }  // namespace
