@@ -106,9 +106,9 @@ BENCHMARK(BM_PeakFmaAvx2Double);
 // What a second core is worth on this machine: a fixed amount of the float loop above (AVX-512
 // where the CPU has it, else AVX2) split evenly over range(0) threads, timed by the wall clock
 // from the threads' start to the end of the slowest share, thread start-up included as a
-// render's tile pass has it. Nothing is shared, nothing is loaded from memory: with two threads
-// the flop/s ratio of threads:2 to threads:1 is the most any perfectly split compute job can
-// gain here, the ceiling to hold issue 16's two-core target against. In a virtual machine it
+// render's tile pass has it. Nothing is shared, nothing is loaded from memory: the flop/s ratio
+// of threads:2 to threads:1 is what a perfectly split, FMA-bound job gains from the second
+// core, the ceiling to hold issue 16's two-core target against. In a virtual machine it
 // moves with what the host runs beside it; compare the two in one run with
 // --benchmark_enable_random_interleaving=true --benchmark_repetitions=21.
 constexpr long kSplitSteps = 1L << 22;  // 1.6 Gflop with AVX-512: ~8 ms at 205 Gflop/s

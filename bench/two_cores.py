@@ -6,8 +6,9 @@ teapot at 1280x720). On a shared virtual machine the second core is not always a
 the host runs other work beside it. So each set here measures, in the same minute:
 
   ceiling  BM_SplitFma (bench/peak_bench.cpp): a fixed register-resident FMA loop split evenly
-           over 1 and 2 threads, timed to the end of the slower half; the flop/s ratio is the
-           most any perfectly split compute job gains from the second core at that moment;
+           over 1 and 2 threads, timed to the end of the slower half; the flop/s ratio is what
+           a perfectly split, FMA-bound job gains from the second core at that moment (a job
+           that leans less on the FMA pipes may gain a little more if the host shares them);
   render   `patchlight render --size WxH --threads 1` and `--threads 2`, interleaved as
            bench/interleave.py does; the ratio of the median wall times.
 
