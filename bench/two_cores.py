@@ -20,6 +20,7 @@ import argparse
 import csv
 import io
 import os
+import shlex
 import statistics
 import subprocess
 import sys
@@ -51,8 +52,8 @@ def ceiling(bench, runs):
 
 def render_ratio(patchlight, size, runs, tmp):
     """Median wall time with 1 thread over that with 2, interleaved (forward, then backward)."""
-    commands = {t: f"{patchlight} render -q --size {size} --threads {t} -o {tmp}/t{t}.png"
-                for t in (1, 2)}
+    commands = {t: f"{shlex.quote(patchlight)} render -q --size {shlex.quote(size)} --threads {t} "
+                   f"-o {shlex.quote(os.path.join(tmp, f't{t}.png'))}" for t in (1, 2)}
     walls = {1: [], 2: []}
     for r in range(runs):
         for t in ((1, 2) if r % 2 == 0 else (2, 1)):
