@@ -269,9 +269,18 @@ HWY_INLINE void JetsAt(D d, const BezierNetView& net, const V* u, const V* v, Je
   }
 }
 
-// glm::dot of a dvec3 with itself: (x·x + y·y) + z·z.
-HWY_INLINE V Dot3(V x, V y, V z) {
+// glm::dot of a vector with itself: (x·x + y·y) + z·z, in double or float lanes.
+template <class VT>
+HWY_INLINE VT Dot3(VT x, VT y, VT z) {
   return hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
+}
+
+// glm::cross(Su, Sv) into c, in double or float lanes.
+template <class VT>
+HWY_INLINE void Cross3(const VT* su, const VT* sv, VT* c) {
+  c[0] = hn::Sub(hn::Mul(su[1], sv[2]), hn::Mul(sv[1], su[2]));
+  c[1] = hn::Sub(hn::Mul(su[2], sv[0]), hn::Mul(sv[2], su[0]));
+  c[2] = hn::Sub(hn::Mul(su[0], sv[1]), hn::Mul(sv[0], su[1]));
 }
 
 // One block's results in SurfaceSample's member order: P, dPdu, dPdv, N (xyz each), and where the
@@ -300,10 +309,9 @@ HWY_INLINE void Normal(D d, const BezierNetView& net, V u, V v, Results& out) {
   constexpr double kTol2 = kDegenerateTolerance * kDegenerateTolerance;
   const V scaleU2 = hn::Set(d, kTol2 * net.lengthScales.x * net.lengthScales.x);
   const V scaleV2 = hn::Set(d, kTol2 * net.lengthScales.y * net.lengthScales.y);
-  // glm::cross(Su, Sv).
-  const V cx = hn::Sub(hn::Mul(suy, svz), hn::Mul(svy, suz));
-  const V cy = hn::Sub(hn::Mul(suz, svx), hn::Mul(svz, sux));
-  const V cz = hn::Sub(hn::Mul(sux, svy), hn::Mul(svx, suy));
+  V c[3];
+  Cross3(out.r + 3, out.r + 6, c);
+  const V cx = c[0], cy = c[1], cz = c[2];
   const V lu2 = Dot3(sux, suy, suz), lv2 = Dot3(svx, svy, svz), c2 = Dot3(cx, cy, cz);
   M ok = hn::And(hn::Lt(scaleU2, lu2), hn::Lt(scaleV2, lv2));
   ok = hn::And(ok, hn::Lt(hn::Mul(hn::Mul(hn::Set(d, kTol2), lu2), lv2), c2));
@@ -721,13 +729,10 @@ FloatCubicNet FloatNet(const BezierNetView& net) {
 // fails the rule, it does not pass it.
 HWY_INLINE MF FloatNormal(DF d, const BezierNetView& net, float length2, VF u, VF v, const VF* su,
                           const VF* sv, VF* n) {
-  const VF cx = hn::Sub(hn::Mul(su[1], sv[2]), hn::Mul(sv[1], su[2]));
-  const VF cy = hn::Sub(hn::Mul(su[2], sv[0]), hn::Mul(sv[2], su[0]));
-  const VF cz = hn::Sub(hn::Mul(su[0], sv[1]), hn::Mul(sv[0], su[1]));
-  auto dot = [](VF x, VF y, VF z) {
-    return hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
-  };
-  const VF lu2 = dot(su[0], su[1], su[2]), lv2 = dot(sv[0], sv[1], sv[2]), c2 = dot(cx, cy, cz);
+  VF c[3];
+  Cross3(su, sv, c);
+  const VF cx = c[0], cy = c[1], cz = c[2];
+  const VF lu2 = Dot3(su[0], su[1], su[2]), lv2 = Dot3(sv[0], sv[1], sv[2]), c2 = Dot3(cx, cy, cz);
   constexpr float kTol2 = kFloatRowsTolerance * kFloatRowsTolerance;
   const VF floor = hn::Set(d, length2);
   MF ok = hn::And(hn::Lt(floor, lu2), hn::Lt(floor, lv2));
