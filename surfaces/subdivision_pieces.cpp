@@ -369,15 +369,21 @@ void SubdivisionPieces::EvaluateGregory(const Part& part,
   ComputeNormal(st, PatchDomain::Quad, out, d2, lengthScale);
 }
 
+std::array<glm::dvec3, 16> SubdivisionPieces::DeepPieceCvs(
+    const Part& part, const Far::PatchTable::PatchHandle& handle) {
+  const Far::ConstIndexArray cvs = part.table->GetPatchVertices(handle);
+  std::array<glm::dvec3, 16> g;
+  for (int k = 0; k < 16; ++k)
+    g[k] = cvs[k] >= 0 ? part.deepPoints[part.deepIndex[cvs[k]]] : glm::dvec3(0.0);
+  return g;
+}
+
 void SubdivisionPieces::EvaluateBSpline(const Part& part,
                                         const Far::PatchTable::PatchHandle& handle, int boundary,
                                         glm::dvec2 uv, glm::dvec2 st, double scale,
                                         double lengthScale, SurfaceSample& out,
                                         SecondDerivatives* second) const {
-  const Far::ConstIndexArray cvs = part.table->GetPatchVertices(handle);
-  std::array<glm::dvec3, 16> g;
-  for (int k = 0; k < 16; ++k)
-    g[k] = cvs[k] >= 0 ? part.deepPoints[part.deepIndex[cvs[k]]] : glm::dvec3(0.0);
+  std::array<glm::dvec3, 16> g = DeepPieceCvs(part, handle);
   ExtrapolatePhantomPoints(g, boundary);
   const Far::PatchParam param = part.table->GetPatchParam(handle);
   double s = uv.x, t = uv.y;
@@ -548,12 +554,8 @@ void SubdivisionPieces::EvaluateRows(int face, std::span<const glm::dvec2> st, g
   // scale is the face's, in the piece's parameters (d/dst = d1·d/ds).
   const auto deepRun = [&](const Part& part, const Far::PatchTable::PatchHandle& h,
                            const Piece& piece, std::span<const glm::dvec2> faceUv, std::size_t k0) {
-    const Far::ConstIndexArray cvs = part.table->GetPatchVertices(h);
-    std::array<glm::dvec3, 16> g;
-    for (int k = 0; k < 16; ++k)
-      g[k] = cvs[k] >= 0 ? part.deepPoints[part.deepIndex[cvs[k]]] : glm::dvec3(0.0);
     glm::dvec3 bez[16];
-    BSplinePieceAsBezier(g, piece.boundary, bez);
+    BSplinePieceAsBezier(DeepPieceCvs(part, h), piece.boundary, bez);
     glm::dvec4 hom[16];
     for (int k = 0; k < 16; ++k) hom[k] = glm::dvec4(bez[k], 1.0);
     const Far::PatchParam param = part.table->GetPatchParam(h);

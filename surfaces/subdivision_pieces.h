@@ -42,6 +42,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -148,6 +149,10 @@ class SubdivisionPieces {
   template <class Single, class Run, class DeepRun = std::nullptr_t>
   void VisitPieces(int face, std::span<const glm::dvec2> st, glm::dvec2 origin, double scale,
                    const Single& single, const Run& run, const DeepRun& deepRun = nullptr) const;
+  // The 16 B-spline points of a deep piece (its phantom points zero, ExtrapolatePhantomPoints
+  // makes them).
+  static std::array<glm::dvec3, 16> DeepPieceCvs(
+      const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle);
   void EvaluateBSpline(const Part& part, const OpenSubdiv::Far::PatchTable::PatchHandle& handle,
                        int boundary, glm::dvec2 uv, glm::dvec2 st, double scale, double lengthScale,
                        SurfaceSample& out, SecondDerivatives* second) const;
