@@ -148,6 +148,7 @@ class StripEncoder {
   // filter, deflate. `last`: end the zlib stream's deflate data (BFINAL) instead of syncing.
   Strip Encode(int y0, int y1, bool last, Scratch& t) const {
     Strip s;
+    s.last = last;
     const size_t n = rowBytes_, bpp = size_t(bits_) / 2, rows = size_t(y1 - y0);
     t.raw.resize(n * (rows + 1));  // row 0: the row above y0 (zeros above the image)
     if (y0 > 0)
@@ -266,9 +267,7 @@ bool WritePng(const std::string& path, const Image& image, const ImageMetadata& 
   };
   auto encode = [&](int index) {
     const int y0 = index * kPngStripRows, y1 = std::min(image.height, y0 + kPngStripRows);
-    Strip strip = encoder.Encode(y0, y1, index == strips - 1, scratch.local());
-    strip.last = index == strips - 1;
-    return strip;
+    return encoder.Encode(y0, y1, index == strips - 1, scratch.local());
   };
   auto write = [&](Strip strip) {
     if (!failure.empty()) return;
