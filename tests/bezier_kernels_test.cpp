@@ -196,13 +196,15 @@ double AngleBetween(const glm::dvec3& a, const glm::dvec3& b) {
 // The rows of one batch against the general path's samples: nothing past `count` written;
 // Evaluate's values rounded to float bit for bit where `exact`; elsewhere either those bits (a
 // point the float rule handed back) or, normal defined, within the bounds above.
+// What a rows buffer holds before the call, to see that nothing past its n columns is written.
+constexpr float kUntouched = -12345.0f;
+
 struct RowsCheck {
   int floatPoints = 0, undefined = 0;
   double worstP = 0.0, worstN = 0.0;
   void Check(const std::vector<float>& rows, size_t count, size_t stride,
              const std::vector<SurfaceSample>& expected, bool exact, double size,
              const std::string& where) {
-    constexpr float kUntouched = -12345.0f;
     for (size_t k = count; k < stride; ++k)
       for (int c = 0; c < kSampleRows; ++c)
         ASSERT_EQ(rows[c * stride + k], kUntouched) << where << " column " << k;
@@ -255,7 +257,7 @@ TEST(BezierKernelsTest, RowsAreEvaluateRoundedOrWithinTheFloatBoundsOnEveryTarge
         for (const PatchSet* source :
              {static_cast<const PatchSet*>(&set), static_cast<const PatchSet*>(&plain)}) {
           const size_t stride = count + 3;
-          std::vector<float> rows(kSampleRows * stride, -12345.0f);
+          std::vector<float> rows(kSampleRows * stride, kUntouched);
           source->EvaluateRows(p, std::span(uv).subspan(0, count), rows.data(), stride);
           const std::string where = name + " patch " + std::to_string(p) + " batch of " +
                                     std::to_string(count) +
